@@ -1,0 +1,173 @@
+//! The paper's sufficient gain conditions (23)-(26) and lambda (24).
+
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, RealField};
+
+use crate::error::{Condition, GainError, Param};
+use crate::gains::Gains;
+
+/// Bounds on the plant and the desired trajectory that the conditions need.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds<T> {
+    /// `m_lower`: a lower bound on the eigenvalues of `M(q)` over the region of operation (2).
+    pub m_lower: T,
+    /// `zeta_Nd1 >= ||Nd||` along the trajectory and disturbance (22).
+    pub zeta_nd1: T,
+    /// `zeta_Nd2 >= ||Nd'||` (22).
+    pub zeta_nd2: T,
+}
+
+impl<T: RealField + Copy> Bounds<T> {
+    /// Validated bounds: `m_lower > 0`, `zeta_Nd1, zeta_Nd2 >= 0`, all finite.
+    ///
+    /// # Errors
+    /// [`GainError::NonFinite`] or [`GainError::OutOfRange`] naming the bound.
+    pub fn validate(&self) -> Result<(), GainError> {
+        for (v, p, strict) in [
+            (self.m_lower, Param::MLower, true),
+            (self.zeta_nd1, Param::ZetaNd1, false),
+            (self.zeta_nd2, Param::ZetaNd2, false),
+        ] {
+            if !v.is_finite() {
+                return Err(GainError::NonFinite { param: p });
+            }
+            if v < T::zero() || (strict && v == T::zero()) {
+                return Err(GainError::OutOfRange { param: p });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One strict inequality `lhs > rhs`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Check<T> {
+    /// Which condition.
+    pub condition: Condition,
+    /// Left-hand side.
+    pub lhs: T,
+    /// Right-hand side.
+    pub rhs: T,
+}
+
+impl<T: RealField + Copy> Check<T> {
+    /// Whether `lhs > rhs` holds.
+    pub fn holds(&self) -> bool {
+        self.lhs > self.rhs
+    }
+    /// `lhs - rhs`: how much the condition holds by (negative when violated).
+    pub fn margin(&self) -> T {
+        self.lhs - self.rhs
+    }
+}
+
+/// The outcome of [`check_conditions`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConditionReport<T> {
+    /// The five inequalities of (25) and (26), in the paper's order.
+    pub checks: [Check<T>; 5],
+    /// lambda of (24): positive when (25) holds.
+    pub lambda: T,
+    /// gamma_a of (23).
+    pub gamma_a: T,
+    /// gamma_b of (23): the region of attraction (40) grows with it.
+    pub gamma_b: T,
+    /// The smallest gamma1 (used where a larger gamma1 helps: (23) and (26)).
+    pub gamma1_min: T,
+    /// The largest gamma1 (used where a larger gamma1 hurts: (25)).
+    pub gamma1_max: T,
+    /// Whether gamma1 is one number. The paper's proof covers only that case; with per-joint
+    /// bounds the report uses the conservative extremes above and is a heuristic check.
+    pub uniform_gamma1: bool,
+}
+
+impl<T: RealField + Copy> ConditionReport<T> {
+    /// Whether (25) and (26) all hold (then lambda > 0 too).
+    pub fn all_hold(&self) -> bool {
+        self.checks.iter().all(Check::holds) && self.lambda > T::zero()
+    }
+
+    /// The check of one condition.
+    pub fn get(&self, condition: Condition) -> Option<&Check<T>> {
+        self.checks.iter().find(|c| c.condition == condition)
+    }
+}
+
+fn positive<T: RealField + Copy>(v: T, param: Param) -> Result<T, GainError> {
+    if !v.is_finite() {
+        Err(GainError::NonFinite { param })
+    } else if v <= T::zero() {
+        Err(GainError::OutOfRange { param })
+    } else {
+        Ok(v)
+    }
+}
+
+/// Evaluates (23)-(26) for `gains`, the plant/trajectory `bounds`, the free constant
+/// `zeta > 0` of (24), and the split of (23): `gamma_a = gamma_a_fraction * m_lower *
+/// gamma1`, `gamma_b = m_lower * gamma1 - gamma_a`.
+///
+/// # Errors
+/// [`GainError`] for a non-finite or out-of-range `zeta`, `gamma_a_fraction` (must lie in
+/// (0, 1)) or bound.
+///
+/// # Example
+/// ```
+/// use satrise_core::{Bounds, Gains, check_conditions, nalgebra::U2};
+/// let gains = Gains::<f64, U2>::uniform(2.0, 1.0, 12.0, 20.0, 12.0, 2.0).unwrap();
+/// let b = Bounds { m_lower: 0.1, zeta_nd1: 10.0, zeta_nd2: 50.0 };
+/// let report = check_conditions(&gains, &b, (2.0_f64 / 20.0).sqrt(), 0.5).unwrap();
+/// assert!(report.all_hold());
+/// assert!(report.lambda > 0.0);
+/// ```
+pub fn check_conditions<T: RealField + Copy, D: Dim>(
+    gains: &Gains<T, D>,
+    bounds: &Bounds<T>,
+    zeta: T,
+    gamma_a_fraction: T,
+) -> Result<ConditionReport<T>, GainError>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    bounds.validate()?;
+    let zeta = positive(zeta, Param::Zeta)?;
+    let frac = positive(gamma_a_fraction, Param::GammaAFraction)?;
+    if frac >= T::one() {
+        return Err(GainError::OutOfRange { param: Param::GammaAFraction });
+    }
+    let half = T::one() / (T::one() + T::one());
+    let four = (T::one() + T::one()) * (T::one() + T::one());
+    let g_min = gains.gamma1_min();
+    let g_max = gains.gamma1_max();
+    let total = bounds.m_lower * g_min;
+    let gamma_a = frac * total;
+    let gamma_b = total - gamma_a;
+    let z2 = zeta * zeta;
+    let a3_rhs = half + g_max * g_max * z2 / four;
+    let checks = [
+        Check { condition: Condition::Alpha1, lhs: gains.alpha1(), rhs: half },
+        Check { condition: Condition::Alpha2, lhs: gains.alpha2(), rhs: T::zero() },
+        Check { condition: Condition::Alpha3, lhs: gains.alpha3(), rhs: a3_rhs },
+        Check { condition: Condition::Gamma2, lhs: gains.gamma2(), rhs: T::one() / z2 },
+        Check {
+            condition: Condition::Beta,
+            lhs: gains.beta() * g_min,
+            rhs: bounds.zeta_nd1 + bounds.zeta_nd2 / gains.alpha3(),
+        },
+    ];
+    let two = T::one() + T::one();
+    let lambda = (gains.alpha1() - half)
+        .min(two * gains.alpha2() + gains.alpha3())
+        .min(gains.alpha3() - a3_rhs)
+        .min(gains.gamma2() - T::one() / z2)
+        .min(gamma_a);
+    Ok(ConditionReport {
+        checks,
+        lambda,
+        gamma_a,
+        gamma_b,
+        gamma1_min: g_min,
+        gamma1_max: g_max,
+        uniform_gamma1: gains.is_uniform(),
+    })
+}

@@ -1,0 +1,203 @@
+//! Validated controller gains (eqs. 7-9, 14-15).
+
+use nalgebra::allocator::Allocator;
+use nalgebra::{Const, DefaultAllocator, Dim, OVector, RealField};
+
+use crate::error::{GainError, Param};
+
+/// The gains of the saturated RISE controller. Validated once, at construction: a controller
+/// can never hold a NaN, infinite, zero or negative gain.
+///
+/// `D` is the number of joints, `Const<N>` (`nalgebra::U2`, `U7`, ...) for fixed sizes or
+/// `nalgebra::Dyn` (feature `alloc`).
+///
+/// Typical ranges below are for a direct-drive arm with torque limits of 1-100 N m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gains<T: RealField + Copy, D: Dim>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    alpha1: T,
+    alpha2: T,
+    alpha3: T,
+    gamma1: OVector<T, D>,
+    gamma2: T,
+    beta: T,
+}
+
+fn check<T: RealField + Copy>(value: T, param: Param) -> Result<T, GainError> {
+    if !value.is_finite() {
+        Err(GainError::NonFinite { param })
+    } else if value <= T::zero() {
+        Err(GainError::OutOfRange { param })
+    } else {
+        Ok(value)
+    }
+}
+
+impl<T: RealField + Copy, D: Dim> Gains<T, D>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    /// Gains with one torque bound per joint: `|u_i| <= gamma1[i]`.
+    ///
+    /// - `alpha1` (1/s, typically 1-20): weight of `Tanh(e1)` in `e2` (7); the proof needs > 1/2.
+    /// - `alpha2` (1/s, typically 0.1-10): weight of `Tanh(e2)` in `r` (8).
+    /// - `alpha3` (1/s, typically 1-100): weight of `e2` in `r` (8); see condition (25).
+    /// - `gamma1` (N m or N per joint): the torque bound of each joint (14).
+    /// - `gamma2` (1/s, typically 1-100): damping of the filter state `ef` (9); see (25).
+    /// - `beta` (dimensionless rate, typically 0.1-10): weight of `sgn(e2)` (15); see (26).
+    ///
+    /// # Errors
+    /// [`GainError::NonFinite`] or [`GainError::OutOfRange`] (for a value `<= 0`) naming the
+    /// first offending gain, in the order of the arguments; for `gamma1`, any entry. An empty
+    /// `gamma1` (zero joints) is [`GainError::DimensionMismatch`].
+    ///
+    /// # Example
+    /// ```
+    /// use satrise_core::{Gains, nalgebra::Vector2};
+    /// let g = Gains::new(2.0, 1.0, 20.0, Vector2::new(40.0, 10.0), 20.0, 1.0).unwrap();
+    /// assert_eq!(g.gamma1()[1], 10.0);
+    /// assert!(Gains::new(2.0, 1.0, 20.0, Vector2::new(40.0, -1.0), 20.0, 1.0).is_err());
+    /// ```
+    pub fn new(
+        alpha1: T,
+        alpha2: T,
+        alpha3: T,
+        gamma1: OVector<T, D>,
+        gamma2: T,
+        beta: T,
+    ) -> Result<Self, GainError> {
+        let alpha1 = check(alpha1, Param::Alpha1)?;
+        let alpha2 = check(alpha2, Param::Alpha2)?;
+        let alpha3 = check(alpha3, Param::Alpha3)?;
+        if gamma1.is_empty() {
+            return Err(GainError::DimensionMismatch { param: Param::Gamma1, expected: 1, got: 0 });
+        }
+        for &g in gamma1.iter() {
+            check(g, Param::Gamma1)?;
+        }
+        let gamma2 = check(gamma2, Param::Gamma2)?;
+        let beta = check(beta, Param::Beta)?;
+        Ok(Self { alpha1, alpha2, alpha3, gamma1, gamma2, beta })
+    }
+
+    /// The same gains with one torque bound for every joint, for a runtime dimension `dim`.
+    ///
+    /// # Errors
+    /// As [`Gains::new`].
+    pub fn uniform_generic(
+        dim: D,
+        alpha1: T,
+        alpha2: T,
+        alpha3: T,
+        gamma1: T,
+        gamma2: T,
+        beta: T,
+    ) -> Result<Self, GainError> {
+        let g = OVector::<T, D>::from_element_generic(dim, Const::<1>, gamma1);
+        Self::new(alpha1, alpha2, alpha3, g, gamma2, beta)
+    }
+
+    /// alpha1 (7).
+    pub fn alpha1(&self) -> T {
+        self.alpha1
+    }
+    /// alpha2 (8).
+    pub fn alpha2(&self) -> T {
+        self.alpha2
+    }
+    /// alpha3 (8).
+    pub fn alpha3(&self) -> T {
+        self.alpha3
+    }
+    /// gamma1, the per-joint torque bound (14).
+    pub fn gamma1(&self) -> &OVector<T, D> {
+        &self.gamma1
+    }
+    /// gamma2 (9).
+    pub fn gamma2(&self) -> T {
+        self.gamma2
+    }
+    /// beta (15).
+    pub fn beta(&self) -> T {
+        self.beta
+    }
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.gamma1.len()
+    }
+    /// Smallest entry of gamma1.
+    pub fn gamma1_min(&self) -> T {
+        self.gamma1.iter().copied().fold(T::max_value().unwrap_or(T::one()), T::min)
+    }
+    /// Largest entry of gamma1.
+    pub fn gamma1_max(&self) -> T {
+        self.gamma1.iter().copied().fold(T::zero(), T::max)
+    }
+    /// Whether every joint has the same gamma1 (the case the paper's proof covers).
+    pub fn is_uniform(&self) -> bool {
+        self.gamma1_min() == self.gamma1_max()
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Gains<T, Const<N>> {
+    /// Gains with one torque bound `gamma1` for all `N` joints, as in the paper.
+    ///
+    /// # Errors
+    /// As [`Gains::new`] (also `N = 0`).
+    ///
+    /// # Example
+    /// ```
+    /// use satrise_core::{Gains, nalgebra::U2};
+    /// let g = Gains::<f64, U2>::uniform(2.0, 1.0, 20.0, 30.0, 20.0, 1.0).unwrap();
+    /// assert!(g.is_uniform());
+    /// ```
+    pub fn uniform(
+        alpha1: T,
+        alpha2: T,
+        alpha3: T,
+        gamma1: T,
+        gamma2: T,
+        beta: T,
+    ) -> Result<Self, GainError> {
+        Self::uniform_generic(Const::<N>, alpha1, alpha2, alpha3, gamma1, gamma2, beta)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{U2, Vector2};
+
+    #[test]
+    fn rejects_each_bad_gain_by_name() {
+        let ok = Gains::<f64, U2>::uniform(1.0, 1.0, 1.0, 1.0, 1.0, 1.0);
+        assert!(ok.is_ok());
+        let cases: [(Param, [f64; 6]); 6] = [
+            (Param::Alpha1, [0.0, 1.0, 1.0, 1.0, 1.0, 1.0]),
+            (Param::Alpha2, [1.0, -1.0, 1.0, 1.0, 1.0, 1.0]),
+            (Param::Alpha3, [1.0, 1.0, -0.0, 1.0, 1.0, 1.0]),
+            (Param::Gamma1, [1.0, 1.0, 1.0, -5.0, 1.0, 1.0]),
+            (Param::Gamma2, [1.0, 1.0, 1.0, 1.0, 0.0, 1.0]),
+            (Param::Beta, [1.0, 1.0, 1.0, 1.0, 1.0, -2.0]),
+        ];
+        for (param, [a1, a2, a3, g1, g2, b]) in cases {
+            let e = Gains::<f64, U2>::uniform(a1, a2, a3, g1, g2, b).unwrap_err();
+            assert_eq!(e, GainError::OutOfRange { param });
+        }
+        let e = Gains::<f64, U2>::uniform(f64::NAN, 1.0, 1.0, 1.0, 1.0, 1.0).unwrap_err();
+        assert_eq!(e, GainError::NonFinite { param: Param::Alpha1 });
+        let e = Gains::new(1.0, 1.0, 1.0, Vector2::new(1.0, f64::INFINITY), 1.0, 1.0).unwrap_err();
+        assert_eq!(e, GainError::NonFinite { param: Param::Gamma1 });
+    }
+
+    #[test]
+    fn per_joint_limits_and_extremes() {
+        let g = Gains::new(1.0_f32, 1.0, 1.0, Vector2::new(3.0, 7.0), 1.0, 1.0).unwrap();
+        assert_eq!(g.gamma1_min(), 3.0);
+        assert_eq!(g.gamma1_max(), 7.0);
+        assert!(!g.is_uniform());
+        assert_eq!(g.dof(), 2);
+    }
+}

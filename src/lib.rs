@@ -1,0 +1,11 @@
+//! # satrise: saturated RISE control for robots
+//!
+//! The one-line way in: `cargo add satrise`. Re-exports the `no_std` controller core as
+//! [`core`] (and at the top level) and, behind the default `sim` feature, the simulator as
+//! [`sim`]. Firmware that must stay `no_std` depends on `satrise-core` directly.
+
+pub use satrise_core as core;
+pub use satrise_core::*;
+
+#[cfg(feature = "sim")]
+pub use satrise_sim as sim;
