@@ -1,1 +1,3 @@
+//! The `satrise` command line (see `satrise --help`).
+
 fn main() {}

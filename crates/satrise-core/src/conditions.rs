@@ -133,7 +133,9 @@ where
     let zeta = positive(zeta, Param::Zeta)?;
     let frac = positive(gamma_a_fraction, Param::GammaAFraction)?;
     if frac >= T::one() {
-        return Err(GainError::OutOfRange { param: Param::GammaAFraction });
+        return Err(GainError::OutOfRange {
+            param: Param::GammaAFraction,
+        });
     }
     let half = T::one() / (T::one() + T::one());
     let four = (T::one() + T::one()) * (T::one() + T::one());
@@ -145,10 +147,26 @@ where
     let z2 = zeta * zeta;
     let a3_rhs = half + g_max * g_max * z2 / four;
     let checks = [
-        Check { condition: Condition::Alpha1, lhs: gains.alpha1(), rhs: half },
-        Check { condition: Condition::Alpha2, lhs: gains.alpha2(), rhs: T::zero() },
-        Check { condition: Condition::Alpha3, lhs: gains.alpha3(), rhs: a3_rhs },
-        Check { condition: Condition::Gamma2, lhs: gains.gamma2(), rhs: T::one() / z2 },
+        Check {
+            condition: Condition::Alpha1,
+            lhs: gains.alpha1(),
+            rhs: half,
+        },
+        Check {
+            condition: Condition::Alpha2,
+            lhs: gains.alpha2(),
+            rhs: T::zero(),
+        },
+        Check {
+            condition: Condition::Alpha3,
+            lhs: gains.alpha3(),
+            rhs: a3_rhs,
+        },
+        Check {
+            condition: Condition::Gamma2,
+            lhs: gains.gamma2(),
+            rhs: T::one() / z2,
+        },
         Check {
             condition: Condition::Beta,
             lhs: gains.beta() * g_min,

@@ -128,7 +128,9 @@ where
         let State { w, s } = &mut self.state;
         w.zip_apply(&self.signals.h, |w, h| *w = clamp_unit(*w + dt * h));
         s.zip_apply(&self.signals.s_dot, |s, sd| *s = clamp_unit(*s + dt * sd));
-        self.signals.u.zip_zip_apply(self.gains.gamma1(), w, |u, g, w| *u = g * w);
+        self.signals
+            .u
+            .zip_zip_apply(self.gains.gamma1(), w, |u, g, w| *u = g * w);
         self.mode = Mode::Running;
         Ok(&self.signals)
     }
@@ -180,7 +182,11 @@ where
         law::validate_state(state, n)?;
         for got in [out.w.nrows(), out.s.nrows()] {
             if got != n {
-                return Err(Error::DimensionMismatch { input: Input::State, expected: n, got });
+                return Err(Error::DimensionMismatch {
+                    input: Input::State,
+                    expected: n,
+                    got,
+                });
             }
         }
         self.evaluate_checked(Some(state), sample, None, true)?;
@@ -203,7 +209,9 @@ where
         self.state.s.copy_from(&state.s);
         self.state.clamp();
         let State { w, .. } = &self.state;
-        self.signals.u.zip_zip_apply(self.gains.gamma1(), w, |u, g, w| *u = g * w);
+        self.signals
+            .u
+            .zip_zip_apply(self.gains.gamma1(), w, |u, g, w| *u = g * w);
         self.mode = Mode::Running;
         Ok(())
     }
@@ -220,7 +228,11 @@ where
     /// The torque to apply now: the last update's `u` while running, zero when idle or
     /// faulted (the safe output).
     pub fn torque(&self) -> &OVector<T, D> {
-        if self.mode == Mode::Running { &self.signals.u } else { &self.zero }
+        if self.mode == Mode::Running {
+            &self.signals.u
+        } else {
+            &self.zero
+        }
     }
 
     /// The current mode.

@@ -109,18 +109,26 @@ where
 {
     spec.bounds.validate()?;
     if gamma1.is_empty() {
-        return Err(GainError::DimensionMismatch { param: Param::Gamma1, expected: 1, got: 0 });
+        return Err(GainError::DimensionMismatch {
+            param: Param::Gamma1,
+            expected: 1,
+            got: 0,
+        });
     }
     for &g in gamma1.iter() {
         finite_positive(g, Param::Gamma1)?;
     }
     let margin = finite_positive(spec.margin, Param::Margin)?;
     if margin <= T::one() {
-        return Err(GainError::OutOfRange { param: Param::Margin });
+        return Err(GainError::OutOfRange {
+            param: Param::Margin,
+        });
     }
     let frac = finite_positive(spec.gamma_a_fraction, Param::GammaAFraction)?;
     if frac >= T::one() {
-        return Err(GainError::OutOfRange { param: Param::GammaAFraction });
+        return Err(GainError::OutOfRange {
+            param: Param::GammaAFraction,
+        });
     }
     let fixed_a1 = opt(spec.alpha1, Param::Alpha1)?;
     let fixed_a2 = opt(spec.alpha2, Param::Alpha2)?;
@@ -168,12 +176,20 @@ where
     let g2 = fixed_g2.unwrap_or_else(|| margin / zeta2);
     let beta_rhs = spec.bounds.zeta_nd1 + spec.bounds.zeta_nd2 / a3;
     let beta = fixed_beta.unwrap_or_else(|| {
-        if beta_rhs > T::zero() { margin * beta_rhs / g_min } else { one }
+        if beta_rhs > T::zero() {
+            margin * beta_rhs / g_min
+        } else {
+            one
+        }
     });
     let gains = Gains::new(a1, a2, a3, gamma1, g2, beta)?;
     let report = check_conditions(&gains, &spec.bounds, zeta, frac)?;
     if let Some(c) = report.checks.iter().find(|c| !c.holds()) {
         return Err(infeasible(c.condition));
     }
-    Ok(Design { gains, zeta, report })
+    Ok(Design {
+        gains,
+        zeta,
+        report,
+    })
 }

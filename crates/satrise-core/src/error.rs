@@ -103,9 +103,17 @@ impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::NonFinite { input } => {
-                write!(f, "input {} contains a non-finite value (NaN or infinity)", input.name())
+                write!(
+                    f,
+                    "input {} contains a non-finite value (NaN or infinity)",
+                    input.name()
+                )
             }
-            Self::DimensionMismatch { input, expected, got } => write!(
+            Self::DimensionMismatch {
+                input,
+                expected,
+                got,
+            } => write!(
                 f,
                 "input {} has dimension {got}, expected {expected}",
                 input.name()
@@ -244,11 +252,11 @@ impl fmt::Display for GainError {
                 Param::GammaAFraction => f.write_str("gamma_a_fraction must lie in (0, 1)"),
                 _ => write!(f, "{} must be > 0", param.name()),
             },
-            Self::DimensionMismatch { param, expected, got } => write!(
-                f,
-                "{} has length {got}, expected {expected}",
-                param.name()
-            ),
+            Self::DimensionMismatch {
+                param,
+                expected,
+                got,
+            } => write!(f, "{} has length {got}, expected {expected}", param.name()),
             Self::Infeasible { condition } => write!(
                 f,
                 "no gains satisfy {} with the values fixed by the caller",

@@ -72,14 +72,25 @@ where
         let alpha2 = check(alpha2, Param::Alpha2)?;
         let alpha3 = check(alpha3, Param::Alpha3)?;
         if gamma1.is_empty() {
-            return Err(GainError::DimensionMismatch { param: Param::Gamma1, expected: 1, got: 0 });
+            return Err(GainError::DimensionMismatch {
+                param: Param::Gamma1,
+                expected: 1,
+                got: 0,
+            });
         }
         for &g in gamma1.iter() {
             check(g, Param::Gamma1)?;
         }
         let gamma2 = check(gamma2, Param::Gamma2)?;
         let beta = check(beta, Param::Beta)?;
-        Ok(Self { alpha1, alpha2, alpha3, gamma1, gamma2, beta })
+        Ok(Self {
+            alpha1,
+            alpha2,
+            alpha3,
+            gamma1,
+            gamma2,
+            beta,
+        })
     }
 
     /// The same gains with one torque bound for every joint, for a runtime dimension `dim`.
@@ -129,7 +140,10 @@ where
     }
     /// Smallest entry of gamma1.
     pub fn gamma1_min(&self) -> T {
-        self.gamma1.iter().copied().fold(T::max_value().unwrap_or(T::one()), T::min)
+        self.gamma1
+            .iter()
+            .copied()
+            .fold(T::max_value().unwrap_or(T::one()), T::min)
     }
     /// Largest entry of gamma1.
     pub fn gamma1_max(&self) -> T {
@@ -187,9 +201,19 @@ mod tests {
             assert_eq!(e, GainError::OutOfRange { param });
         }
         let e = Gains::<f64, U2>::uniform(f64::NAN, 1.0, 1.0, 1.0, 1.0, 1.0).unwrap_err();
-        assert_eq!(e, GainError::NonFinite { param: Param::Alpha1 });
+        assert_eq!(
+            e,
+            GainError::NonFinite {
+                param: Param::Alpha1
+            }
+        );
         let e = Gains::new(1.0, 1.0, 1.0, Vector2::new(1.0, f64::INFINITY), 1.0, 1.0).unwrap_err();
-        assert_eq!(e, GainError::NonFinite { param: Param::Gamma1 });
+        assert_eq!(
+            e,
+            GainError::NonFinite {
+                param: Param::Gamma1
+            }
+        );
     }
 
     #[test]

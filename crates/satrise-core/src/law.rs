@@ -156,9 +156,17 @@ where
     DefaultAllocator: Allocator<D>,
 {
     if v.nrows() != n {
-        return Err(Error::DimensionMismatch { input, expected: n, got: v.nrows() });
+        return Err(Error::DimensionMismatch {
+            input,
+            expected: n,
+            got: v.nrows(),
+        });
     }
-    if v.iter().all(|x: &T| x.is_finite()) { Ok(()) } else { Err(Error::NonFinite { input }) }
+    if v.iter().all(|x: &T| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::NonFinite { input })
+    }
 }
 
 fn check_matrix<T: RealField + Copy, D: Dim>(
@@ -171,16 +179,27 @@ where
 {
     if m.nrows() != n || m.ncols() != n {
         let got = if m.nrows() == n { m.ncols() } else { m.nrows() };
-        return Err(Error::DimensionMismatch { input, expected: n, got });
+        return Err(Error::DimensionMismatch {
+            input,
+            expected: n,
+            got,
+        });
     }
-    if m.iter().all(|x: &T| x.is_finite()) { Ok(()) } else { Err(Error::NonFinite { input }) }
+    if m.iter().all(|x: &T| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::NonFinite { input })
+    }
 }
 
 /// Checks sizes and finiteness of every input, in the order q, q', qd, qd', M, Mdot.
 ///
 /// # Errors
 /// The first [`Error::DimensionMismatch`] or [`Error::NonFinite`] found.
-pub fn validate<T: RealField + Copy, D: Dim>(sample: &Sample<'_, T, D>, n: usize) -> Result<(), Error>
+pub fn validate<T: RealField + Copy, D: Dim>(
+    sample: &Sample<'_, T, D>,
+    n: usize,
+) -> Result<(), Error>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -197,7 +216,10 @@ where
 ///
 /// # Errors
 /// [`Error::DimensionMismatch`] or [`Error::NonFinite`] with [`Input::State`].
-pub fn validate_state<T: RealField + Copy, D: Dim>(state: &State<T, D>, n: usize) -> Result<(), Error>
+pub fn validate_state<T: RealField + Copy, D: Dim>(
+    state: &State<T, D>,
+    n: usize,
+) -> Result<(), Error>
 where
     DefaultAllocator: Allocator<D>,
 {
@@ -239,12 +261,18 @@ where
 
     // (6): e1 = qd - q, e1' = qd' - q'. Only Tanh(e1) enters the law, so an overflow of e1
     // to +-inf is harmless.
-    out.e1.zip_zip_apply(sample.qd, sample.q, |e, qd, q| *e = qd - q);
-    out.e1_dot.zip_zip_apply(sample.qd_dot, sample.q_dot, |e, qd, q| *e = qd - q);
+    out.e1
+        .zip_zip_apply(sample.qd, sample.q, |e, qd, q| *e = qd - q);
+    out.e1_dot
+        .zip_zip_apply(sample.qd_dot, sample.q_dot, |e, qd, q| *e = qd - q);
     out.tanh_e1.zip_apply(&out.e1, |t, e| *t = e.tanh());
     // (7): e2 = e1' + a1 Tanh(e1) + s.
-    for (((e2, &ed), &t1), &s) in
-        out.e2.iter_mut().zip(out.e1_dot.iter()).zip(out.tanh_e1.iter()).zip(state.s.iter())
+    for (((e2, &ed), &t1), &s) in out
+        .e2
+        .iter_mut()
+        .zip(out.e1_dot.iter())
+        .zip(out.tanh_e1.iter())
+        .zip(state.s.iter())
     {
         *e2 = ed + a1 * t1 + clamp_unit(s);
     }
@@ -265,23 +293,31 @@ where
         .zip(g1.iter())
     {
         let base = a2 * t2 + (a3 + g2) * e2;
-        *x = if derived { g * (base + a1 * sech2_from_tanh(t1) * e2) } else { base };
+        *x = if derived {
+            g * (base + a1 * sech2_from_tanh(t1) * e2)
+        } else {
+            base
+        };
     }
-    out.h_inertial.gemv(T::one(), sample.m, &out.scratch, T::zero());
+    out.h_inertial
+        .gemv(T::one(), sample.m, &out.scratch, T::zero());
     if derived {
-        out.scratch.zip_zip_apply(&out.e2, g1, |z, e2, g| *z = g * e2);
+        out.scratch
+            .zip_zip_apply(&out.e2, g1, |z, e2, g| *z = g * e2);
     } else {
         out.scratch.copy_from(&out.e2);
     }
-    out.h_damping.gemv(-T::one(), sample.m_dot, &out.scratch, T::zero());
+    out.h_damping
+        .gemv(-T::one(), sample.m_dot, &out.scratch, T::zero());
     if derived {
         out.h_inertial.zip_apply(g1, |h, g| *h /= g);
         out.h_damping.zip_apply(g1, |h, g| *h /= g);
         out.h_direct.fill(T::zero());
     } else {
-        out.h_direct.zip_zip_apply(&out.tanh_e1, &out.e2, |h, t1, e2| {
-            *h = -(a1 * sech2_from_tanh(t1) * e2);
-        });
+        out.h_direct
+            .zip_zip_apply(&out.tanh_e1, &out.e2, |h, t1, e2| {
+                *h = -(a1 * sech2_from_tanh(t1) * e2);
+            });
     }
     out.h_sign.zip_apply(&out.e2, |h, e2| *h = beta * sgn(e2));
     for ((((h, &hi), &hd), &hs), &hx) in out
@@ -309,10 +345,13 @@ where
         *sd = -(g * e2) + t1 - g2 * clamp_unit(s);
     }
     if !all_finite(&out.s_dot) {
-        return Err(Error::Overflow { signal: Signal::SDot });
+        return Err(Error::Overflow {
+            signal: Signal::SDot,
+        });
     }
     // (14): u = G1 w, |u_i| <= gamma1_i because |w_i| <= 1 and rounding is monotone.
-    out.u.zip_zip_apply(g1, &state.w, |u, g, w| *u = g * clamp_unit(w));
+    out.u
+        .zip_zip_apply(g1, &state.w, |u, g, w| *u = g * clamp_unit(w));
     Ok(())
 }
 

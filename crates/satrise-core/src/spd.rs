@@ -70,14 +70,35 @@ mod tests {
     fn accepts_spd_and_rejects_the_rest() {
         let mut w = Matrix2::zeros();
         assert_eq!(check_spd(&Matrix2::new(2.0, 0.5, 0.5, 1.0), &mut w), Ok(()));
-        assert_eq!(check_spd(&Matrix2::new(1.0, 2.0, 2.0, 1.0), &mut w), Err(Error::NotPositiveDefinite));
-        assert_eq!(check_spd(&Matrix2::new(1.0, 0.3, 0.0, 1.0), &mut w), Err(Error::NotSymmetric));
-        assert_eq!(check_spd(&Matrix2::<f64>::zeros(), &mut w), Err(Error::NotPositiveDefinite));
-        assert_eq!(check_spd(&Matrix2::new(-1.0, 0.0, 0.0, -1.0), &mut w), Err(Error::NotPositiveDefinite));
+        assert_eq!(
+            check_spd(&Matrix2::new(1.0, 2.0, 2.0, 1.0), &mut w),
+            Err(Error::NotPositiveDefinite)
+        );
+        assert_eq!(
+            check_spd(&Matrix2::new(1.0, 0.3, 0.0, 1.0), &mut w),
+            Err(Error::NotSymmetric)
+        );
+        assert_eq!(
+            check_spd(&Matrix2::<f64>::zeros(), &mut w),
+            Err(Error::NotPositiveDefinite)
+        );
+        assert_eq!(
+            check_spd(&Matrix2::new(-1.0, 0.0, 0.0, -1.0), &mut w),
+            Err(Error::NotPositiveDefinite)
+        );
         // Huge and denormal scales are fine.
-        assert_eq!(check_spd(&Matrix2::new(1.7e308, 1e308, 1e308, 1.7e308), &mut w), Ok(()));
-        assert_eq!(check_spd(&Matrix2::new(1e-310, 0.0, 0.0, 1e-310), &mut w), Ok(()));
+        assert_eq!(
+            check_spd(&Matrix2::new(1.7e308, 1e308, 1e308, 1.7e308), &mut w),
+            Ok(())
+        );
+        assert_eq!(
+            check_spd(&Matrix2::new(1e-310, 0.0, 0.0, 1e-310), &mut w),
+            Ok(())
+        );
         // Rounding-level asymmetry (as from a CRBA that fills both triangles) is accepted.
-        assert_eq!(check_spd(&Matrix2::new(2.0, 0.5, 0.5 + 1e-15, 1.0), &mut w), Ok(()));
+        assert_eq!(
+            check_spd(&Matrix2::new(2.0, 0.5, 0.5 + 1e-15, 1.0), &mut w),
+            Ok(())
+        );
     }
 }

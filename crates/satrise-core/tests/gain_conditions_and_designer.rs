@@ -1,11 +1,26 @@
 //! Conditions (23)-(26), lambda (24), and the gain designer, against hand-computed values.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::float_cmp,
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    clippy::cast_precision_loss,
+    clippy::indexing_slicing,
+    clippy::too_many_lines
+)]
 
 use nalgebra::{U2, Vector2, Vector3};
 use satrise_core::{
     Bounds, Condition, DesignSpec, GainError, Gains, Param, check_conditions, design_gains,
 };
 
-const B: Bounds<f64> = Bounds { m_lower: 0.2, zeta_nd1: 10.0, zeta_nd2: 40.0 };
+const B: Bounds<f64> = Bounds {
+    m_lower: 0.2,
+    zeta_nd1: 10.0,
+    zeta_nd2: 40.0,
+};
 
 #[test]
 fn conditions_match_hand_values() {
@@ -41,8 +56,14 @@ fn per_joint_gamma1_uses_the_conservative_extremes() {
     let g = Gains::new(2.0, 1.0, 8.0, Vector2::new(20.0, 5.0), 17.0, 2.0).unwrap();
     let r = check_conditions(&g, &B, 0.25, 0.5).unwrap();
     assert!(!r.uniform_gamma1);
-    assert!((r.get(Condition::Alpha3).unwrap().rhs - 6.75).abs() < 1e-12, "uses gamma1_max");
-    assert!((r.get(Condition::Beta).unwrap().lhs - 10.0).abs() < 1e-12, "uses gamma1_min");
+    assert!(
+        (r.get(Condition::Alpha3).unwrap().rhs - 6.75).abs() < 1e-12,
+        "uses gamma1_max"
+    );
+    assert!(
+        (r.get(Condition::Beta).unwrap().lhs - 10.0).abs() < 1e-12,
+        "uses gamma1_min"
+    );
     assert!((r.gamma_a + r.gamma_b - 0.2 * 5.0).abs() < 1e-12);
 }
 
@@ -52,11 +73,32 @@ fn checker_rejects_bad_parameters_by_name() {
     let e = check_conditions(&g, &B, 0.0, 0.5).unwrap_err();
     assert_eq!(e, GainError::OutOfRange { param: Param::Zeta });
     let e = check_conditions(&g, &B, 0.25, 1.0).unwrap_err();
-    assert_eq!(e, GainError::OutOfRange { param: Param::GammaAFraction });
-    let bad = Bounds { m_lower: f64::NAN, ..B };
-    assert_eq!(check_conditions(&g, &bad, 0.25, 0.5).unwrap_err(), GainError::NonFinite { param: Param::MLower });
-    let bad = Bounds { zeta_nd2: -1.0, ..B };
-    assert_eq!(check_conditions(&g, &bad, 0.25, 0.5).unwrap_err(), GainError::OutOfRange { param: Param::ZetaNd2 });
+    assert_eq!(
+        e,
+        GainError::OutOfRange {
+            param: Param::GammaAFraction
+        }
+    );
+    let bad = Bounds {
+        m_lower: f64::NAN,
+        ..B
+    };
+    assert_eq!(
+        check_conditions(&g, &bad, 0.25, 0.5).unwrap_err(),
+        GainError::NonFinite {
+            param: Param::MLower
+        }
+    );
+    let bad = Bounds {
+        zeta_nd2: -1.0,
+        ..B
+    };
+    assert_eq!(
+        check_conditions(&g, &bad, 0.25, 0.5).unwrap_err(),
+        GainError::OutOfRange {
+            param: Param::ZetaNd2
+        }
+    );
 }
 
 #[test]
@@ -71,7 +113,11 @@ fn designer_satisfies_every_condition_with_the_margin() {
     assert!((d.gains.alpha3() - 1.5 * (0.5 + 40.0)).abs() < 1e-9);
     for c in &d.report.checks {
         if c.rhs > 0.0 {
-            assert!(c.lhs >= 1.5 * c.rhs * (1.0 - 1e-12), "{:?} lacks the margin", c.condition);
+            assert!(
+                c.lhs >= 1.5 * c.rhs * (1.0 - 1e-12),
+                "{:?} lacks the margin",
+                c.condition
+            );
         }
     }
 }
@@ -79,43 +125,83 @@ fn designer_satisfies_every_condition_with_the_margin() {
 #[test]
 fn designer_respects_fixed_gains_or_says_why_not() {
     let limits = Vector2::new(30.0, 10.0);
-    let spec = DesignSpec { alpha3: Some(20.0), ..DesignSpec::new(B) };
+    let spec = DesignSpec {
+        alpha3: Some(20.0),
+        ..DesignSpec::new(B)
+    };
     let d = design_gains(limits, &spec).unwrap();
     assert_eq!(d.gains.alpha3(), 20.0);
     assert!(d.report.all_hold());
-    let spec = DesignSpec { alpha3: Some(20.0), gamma2: Some(30.0), ..DesignSpec::new(B) };
+    let spec = DesignSpec {
+        alpha3: Some(20.0),
+        gamma2: Some(30.0),
+        ..DesignSpec::new(B)
+    };
     assert!(design_gains(limits, &spec).unwrap().report.all_hold());
     // 4 g2 (a3 - 1/2) = 4 * 2 * 4.5 = 36 <= 900: no zeta exists.
-    let spec = DesignSpec { alpha3: Some(5.0), gamma2: Some(2.0), ..DesignSpec::new(B) };
+    let spec = DesignSpec {
+        alpha3: Some(5.0),
+        gamma2: Some(2.0),
+        ..DesignSpec::new(B)
+    };
     assert_eq!(
         design_gains(limits, &spec).unwrap_err(),
-        GainError::Infeasible { condition: Condition::Alpha3 }
+        GainError::Infeasible {
+            condition: Condition::Alpha3
+        }
     );
-    let spec = DesignSpec { alpha1: Some(0.3), ..DesignSpec::new(B) };
+    let spec = DesignSpec {
+        alpha1: Some(0.3),
+        ..DesignSpec::new(B)
+    };
     assert_eq!(
         design_gains(limits, &spec).unwrap_err(),
-        GainError::Infeasible { condition: Condition::Alpha1 }
+        GainError::Infeasible {
+            condition: Condition::Alpha1
+        }
     );
-    let spec = DesignSpec { beta: Some(0.01), ..DesignSpec::new(B) };
+    let spec = DesignSpec {
+        beta: Some(0.01),
+        ..DesignSpec::new(B)
+    };
     assert_eq!(
         design_gains(limits, &spec).unwrap_err(),
-        GainError::Infeasible { condition: Condition::Beta }
+        GainError::Infeasible {
+            condition: Condition::Beta
+        }
     );
     assert_eq!(
         design_gains(Vector2::new(30.0, 0.0), &DesignSpec::new(B)).unwrap_err(),
-        GainError::OutOfRange { param: Param::Gamma1 }
+        GainError::OutOfRange {
+            param: Param::Gamma1
+        }
     );
-    let spec = DesignSpec { margin: 1.0, ..DesignSpec::new(B) };
-    assert_eq!(design_gains(limits, &spec).unwrap_err(), GainError::OutOfRange { param: Param::Margin });
+    let spec = DesignSpec {
+        margin: 1.0,
+        ..DesignSpec::new(B)
+    };
     assert_eq!(
-        GainError::Infeasible { condition: Condition::Beta }.to_string(),
+        design_gains(limits, &spec).unwrap_err(),
+        GainError::OutOfRange {
+            param: Param::Margin
+        }
+    );
+    assert_eq!(
+        GainError::Infeasible {
+            condition: Condition::Beta
+        }
+        .to_string(),
         "no gains satisfy beta gamma1 > zeta_Nd1 + zeta_Nd2/alpha3 (26) with the values fixed by the caller"
     );
 }
 
 #[test]
 fn designer_works_in_f32() {
-    let b = Bounds { m_lower: 0.2_f32, zeta_nd1: 10.0, zeta_nd2: 40.0 };
+    let b = Bounds {
+        m_lower: 0.2_f32,
+        zeta_nd1: 10.0,
+        zeta_nd2: 40.0,
+    };
     let d = design_gains(Vector2::new(30.0_f32, 10.0), &DesignSpec::new(b)).unwrap();
     assert!(d.report.all_hold());
 }

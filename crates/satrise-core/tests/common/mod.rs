@@ -1,6 +1,6 @@
 //! A hand-written two-link planar arm (the RISE literature's direct-drive arm, no gravity,
 //! viscous friction) integrated with RK4, for closed-loop tests of the core alone.
-#![allow(dead_code, clippy::indexing_slicing)]
+#![allow(dead_code, clippy::indexing_slicing, clippy::many_single_char_names)]
 
 use nalgebra::{Matrix2, Vector2, Vector4};
 
@@ -22,7 +22,12 @@ pub fn mass_dot(q: &Vector2<f64>, qd: &Vector2<f64>) -> Matrix2<f64> {
 
 pub fn coriolis(q: &Vector2<f64>, qd: &Vector2<f64>) -> Matrix2<f64> {
     let s2 = q[1].sin();
-    Matrix2::new(-P3 * s2 * qd[1], -P3 * s2 * (qd[0] + qd[1]), P3 * s2 * qd[0], 0.0)
+    Matrix2::new(
+        -P3 * s2 * qd[1],
+        -P3 * s2 * (qd[0] + qd[1]),
+        P3 * s2 * qd[0],
+        0.0,
+    )
 }
 
 /// Smooth bounded disturbance d(t) (C-infinity).

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Runs every test of satrise, Rust and Python, on a fresh machine with Rust and Python 3.
+# Usage: bash scripts/test.sh
+# It creates (or reuses) a virtual environment under target/test-venv with the Python
+# packages the tests need; nothing is installed outside the repository's target/ folder.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+
+venv="$root/target/test-venv"
+if [ ! -x "$venv/bin/python" ]; then
+    echo "== creating $venv"
+    mkdir -p "$root/target"
+    python3 -m venv "$venv"
+fi
+py="$venv/bin/python"
+reqs="$root/scripts/test-requirements.txt"
+stamp="$venv/.requirements.stamp"
+if [ ! -f "$stamp" ] || ! cmp -s "$reqs" "$stamp"; then
+    echo "== installing test requirements into $venv"
+    "$py" -m pip install --quiet --upgrade pip
+    "$py" -m pip install --quiet -r "$reqs"
+    cp "$reqs" "$stamp"
+fi
+export SATRISE_PYTHON="$py"
+
+echo "== cargo test (workspace: unit, integration, doc tests)"
+cargo test --workspace
+
+echo "== cargo test --benches (every criterion bench runs once, so benches cannot rot)"
+cargo test --benches --workspace
+
+if [ -d "$root/crates/satrise-py" ]; then
+    echo "== python: build the package into $venv and run pytest"
+    "$py" -m pip install --quiet "$root/crates/satrise-py"
+    (cd "$root/crates/satrise-py" && "$py" -m pytest -q tests)
+fi
+echo "== all tests passed"
