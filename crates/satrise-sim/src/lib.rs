@@ -1,4 +1,22 @@
 //! Closed-loop simulation of Euler-Lagrange plants under saturated RISE control.
+//!
+//! Building blocks (all `f64`, nalgebra `DVector`/`DMatrix`, allocation-free per step):
+//!
+//! * [`plant`]: the [`plant::Plant`] trait for the paper's plant (1);
+//!   [`plants`]: analytic plants (two-link direct-drive arm, pendulum, n-link vertical arm).
+//! * [`integrator`]: fixed-step RK4 and semi-implicit Euler, and [`integrator::PlantRhs`].
+//! * [`trajectory`]: C4 desired trajectories with exact derivatives up to the 4th
+//!   (Assumption 3); [`disturbance`]: smooth disturbances with exact `d'`, `d''`
+//!   (Assumption 2).
+//! * [`measurement`]: seeded noise, encoder quantisation, velocity estimation.
+//! * [`plot`]: a dependency-free SVG line-plot writer.
+//! * [`linalg`]: an in-place Cholesky solve used by the plants' forward dynamics.
 
+pub mod disturbance;
+pub mod integrator;
+pub mod linalg;
+pub mod measurement;
 pub mod plant;
 pub mod plants;
+pub mod plot;
+pub mod trajectory;
