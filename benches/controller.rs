@@ -8,7 +8,8 @@ use satrise::nalgebra::{Const, RealField, SMatrix, SVector};
 use satrise::{Gains, Law, Sample, SatRise};
 
 fn inputs<T: RealField + Copy, const N: usize>() -> [SVector<T, N>; 4] {
-    let f = |k: usize, i: usize| -> T { nalgebra_convert(0.1 * ((k * 7 + i * 3) % 11) as f64 - 0.5) };
+    let f =
+        |k: usize, i: usize| -> T { nalgebra_convert(0.1 * ((k * 7 + i * 3) % 11) as f64 - 0.5) };
     [
         SVector::from_fn(|i, _| f(0, i)),
         SVector::from_fn(|i, _| f(1, i)),
@@ -26,7 +27,14 @@ fn bench_one<T: RealField + Copy, const N: usize>(c: &mut Criterion, ty: &str) {
     let a = SMatrix::<T, N, N>::from_fn(|i, j| nalgebra_convert(0.05 * ((i + 2 * j) % 5) as f64));
     let m = a * a.transpose() + SMatrix::<T, N, N>::identity();
     let m_dot = (a + a.transpose()) * nalgebra_convert::<T>(0.1);
-    let sample = Sample { q: &q, q_dot: &q_dot, qd: &qd, qd_dot: &qd_dot, m: &m, m_dot: &m_dot };
+    let sample = Sample {
+        q: &q,
+        q_dot: &q_dot,
+        qd: &qd,
+        qd_dot: &qd_dot,
+        m: &m,
+        m_dot: &m_dot,
+    };
     let dt: T = nalgebra_convert(1e-3);
     let mut group = c.benchmark_group(format!("controller_update/{ty}/n={N}"));
     for (law, name) in [(Law::Derived, "derived"), (Law::AsPrinted, "printed")] {
@@ -43,13 +51,13 @@ fn bench_one<T: RealField + Copy, const N: usize>(c: &mut Criterion, ty: &str) {
         group.bench_function(BenchmarkId::new("checked", name), |b| {
             b.iter(|| {
                 let out = ctrl.update(black_box(&sample), black_box(dt));
-                black_box(out.map(|s| s.u[0]).ok())
+                black_box(out.ok().and_then(|s| s.u.iter().next().copied()))
             });
         });
         group.bench_function(BenchmarkId::new("unchecked", name), |b| {
             b.iter(|| {
                 let out = ctrl.update_unchecked(black_box(&sample), black_box(dt));
-                black_box(out.map(|s| s.u[0]).ok())
+                black_box(out.ok().and_then(|s| s.u.iter().next().copied()))
             });
         });
     }

@@ -9,3 +9,8 @@ pub use satrise_core::*;
 
 #[cfg(feature = "sim")]
 pub use satrise_sim as sim;
+
+/// The README's Rust example, compiled and run as a doc test so it cannot rot.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

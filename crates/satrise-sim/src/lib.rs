@@ -12,11 +12,19 @@
 //! * [`plot`]: a dependency-free SVG line-plot writer.
 //! * [`linalg`]: an in-place Cholesky solve used by the plants' forward dynamics.
 
+pub mod any_plant;
+pub mod cli;
 pub mod disturbance;
 pub mod integrator;
 pub mod linalg;
+pub mod log;
 pub mod measurement;
+pub mod metrics;
+pub mod monitor;
 pub mod plant;
 pub mod plants;
 pub mod plot;
+pub mod robot;
+pub mod scenario;
+pub mod simulate;
 pub mod trajectory;

@@ -1,0 +1,210 @@
+//! One plant type for every plant the project ships, so scenarios, the CLI and Python can
+//! choose a plant at run time, and a wrapper that scales a model's inertia (model mismatch).
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::plant::Plant;
+use crate::plants::{NLinkArm, NLinkWorkspace, Pendulum, TwoLinkArm};
+use crate::robot::{Data, UrdfPlant};
+
+/// Any of the shipped plants.
+#[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)]
+pub enum AnyPlant {
+    /// The planar two-link direct-drive arm.
+    TwoLink(TwoLinkArm),
+    /// A 1-DoF pendulum.
+    Pendulum(Pendulum),
+    /// An n-link planar arm with gravity.
+    NLink(NLinkArm),
+    /// A robot from URDF.
+    Urdf(UrdfPlant),
+}
+
+/// The workspace of an [`AnyPlant`].
+#[derive(Debug)]
+pub enum AnyWorkspace {
+    /// Plants that need none.
+    None,
+    /// The n-link arm's.
+    NLink(NLinkWorkspace),
+    /// A URDF robot's `Data`.
+    Urdf(Box<Data>),
+}
+
+macro_rules! dispatch {
+    ($self:ident, $ws:ident, $p:ident, $w:ident => $call:expr, $fallback:expr) => {
+        match ($self, $ws) {
+            (AnyPlant::TwoLink($p), _) => {
+                let $w = &mut ();
+                $call
+            }
+            (AnyPlant::Pendulum($p), _) => {
+                let $w = &mut ();
+                $call
+            }
+            (AnyPlant::NLink($p), AnyWorkspace::NLink($w)) => $call,
+            (AnyPlant::Urdf($p), AnyWorkspace::Urdf(boxed)) => {
+                let $w = boxed.as_mut();
+                $call
+            }
+            _ => $fallback,
+        }
+    };
+}
+
+impl Plant for AnyPlant {
+    type Workspace = AnyWorkspace;
+
+    fn dof(&self) -> usize {
+        match self {
+            Self::TwoLink(p) => p.dof(),
+            Self::Pendulum(p) => p.dof(),
+            Self::NLink(p) => p.dof(),
+            Self::Urdf(p) => p.dof(),
+        }
+    }
+
+    fn workspace(&self) -> AnyWorkspace {
+        match self {
+            Self::TwoLink(_) | Self::Pendulum(_) => AnyWorkspace::None,
+            Self::NLink(p) => AnyWorkspace::NLink(p.workspace()),
+            Self::Urdf(p) => AnyWorkspace::Urdf(Box::new(p.workspace())),
+        }
+    }
+
+    fn mass_matrix(&self, ws: &mut AnyWorkspace, q: &DVector<f64>, out: &mut DMatrix<f64>) {
+        dispatch!(self, ws, p, w => p.mass_matrix(w, q, out), out.fill(f64::NAN));
+    }
+
+    fn mass_matrix_dot(
+        &self,
+        ws: &mut AnyWorkspace,
+        q: &DVector<f64>,
+        qdot: &DVector<f64>,
+        out: &mut DMatrix<f64>,
+    ) {
+        dispatch!(self, ws, p, w => p.mass_matrix_dot(w, q, qdot, out), out.fill(f64::NAN));
+    }
+
+    fn coriolis_product(
+        &self,
+        ws: &mut AnyWorkspace,
+        q: &DVector<f64>,
+        qdot: &DVector<f64>,
+        out: &mut DVector<f64>,
+    ) {
+        dispatch!(self, ws, p, w => p.coriolis_product(w, q, qdot, out), out.fill(f64::NAN));
+    }
+
+    fn gravity(&self, ws: &mut AnyWorkspace, q: &DVector<f64>, out: &mut DVector<f64>) {
+        dispatch!(self, ws, p, w => p.gravity(w, q, out), out.fill(f64::NAN));
+    }
+
+    fn friction(&self, qdot: &DVector<f64>, out: &mut DVector<f64>) {
+        match self {
+            Self::TwoLink(p) => p.friction(qdot, out),
+            Self::Pendulum(p) => p.friction(qdot, out),
+            Self::NLink(p) => p.friction(qdot, out),
+            Self::Urdf(p) => p.friction(qdot, out),
+        }
+    }
+
+    fn inverse_dynamics(
+        &self,
+        ws: &mut AnyWorkspace,
+        q: &DVector<f64>,
+        qdot: &DVector<f64>,
+        qddot: &DVector<f64>,
+        out: &mut DVector<f64>,
+    ) {
+        dispatch!(self, ws, p, w => p.inverse_dynamics(w, q, qdot, qddot, out), out.fill(f64::NAN));
+    }
+
+    fn forward_dynamics(
+        &self,
+        ws: &mut AnyWorkspace,
+        q: &DVector<f64>,
+        qdot: &DVector<f64>,
+        tau: &DVector<f64>,
+        out: &mut DVector<f64>,
+    ) -> bool {
+        dispatch!(self, ws, p, w => p.forward_dynamics(w, q, qdot, tau, out), false)
+    }
+
+    fn energy(&self, ws: &mut AnyWorkspace, q: &DVector<f64>, qdot: &DVector<f64>) -> f64 {
+        dispatch!(self, ws, p, w => p.energy(w, q, qdot), f64::NAN)
+    }
+}
+
+/// A controller model whose inertia is the inner plant's times `inertia_scale` (used only
+/// for `M` and `Mdot`, the terms the controller needs): a simple, common model mismatch.
+#[derive(Debug, Clone)]
+pub struct ScaledModel<P> {
+    /// The model plant.
+    pub inner: P,
+    /// Factor on `M` and `Mdot` (1: exact).
+    pub inertia_scale: f64,
+}
+
+impl<P: Plant> Plant for ScaledModel<P> {
+    type Workspace = P::Workspace;
+    fn dof(&self) -> usize {
+        self.inner.dof()
+    }
+    fn workspace(&self) -> P::Workspace {
+        self.inner.workspace()
+    }
+    fn mass_matrix(&self, ws: &mut P::Workspace, q: &DVector<f64>, out: &mut DMatrix<f64>) {
+        self.inner.mass_matrix(ws, q, out);
+        *out *= self.inertia_scale;
+    }
+    fn mass_matrix_dot(
+        &self,
+        ws: &mut P::Workspace,
+        q: &DVector<f64>,
+        qdot: &DVector<f64>,
+        out: &mut DMatrix<f64>,
+    ) {
+        self.inner.mass_matrix_dot(ws, q, qdot, out);
+        *out *= self.inertia_scale;
+    }
+    fn coriolis_product(
+        &self,
+        ws: &mut P::Workspace,
+        q: &DVector<f64>,
+        qdot: &DVector<f64>,
+        out: &mut DVector<f64>,
+    ) {
+        self.inner.coriolis_product(ws, q, qdot, out);
+    }
+    fn gravity(&self, ws: &mut P::Workspace, q: &DVector<f64>, out: &mut DVector<f64>) {
+        self.inner.gravity(ws, q, out);
+    }
+    fn friction(&self, qdot: &DVector<f64>, out: &mut DVector<f64>) {
+        self.inner.friction(qdot, out);
+    }
+    fn inverse_dynamics(
+        &self,
+        ws: &mut P::Workspace,
+        q: &DVector<f64>,
+        qdot: &DVector<f64>,
+        qddot: &DVector<f64>,
+        out: &mut DVector<f64>,
+    ) {
+        self.inner.inverse_dynamics(ws, q, qdot, qddot, out);
+    }
+    fn forward_dynamics(
+        &self,
+        ws: &mut P::Workspace,
+        q: &DVector<f64>,
+        qdot: &DVector<f64>,
+        tau: &DVector<f64>,
+        out: &mut DVector<f64>,
+    ) -> bool {
+        self.inner.forward_dynamics(ws, q, qdot, tau, out)
+    }
+    fn energy(&self, ws: &mut P::Workspace, q: &DVector<f64>, qdot: &DVector<f64>) -> f64 {
+        self.inner.energy(ws, q, qdot)
+    }
+}

@@ -1,0 +1,404 @@
+//! The `satrise` command line: `satrise run [SCENARIO.toml] [--out DIR]` and `satrise gains`.
+
+use std::fmt::Write as _;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+
+use clap::{Args, Parser, Subcommand};
+use nalgebra::{DVector, Dyn};
+use satrise_core::{Bounds, ConditionReport, DesignSpec, Gains, check_conditions, design_gains};
+
+use crate::plot::Figure;
+use crate::scenario::{Scenario, ScenarioError};
+use crate::simulate::SimResult;
+
+/// Saturated RISE control: simulate, check and design gains.
+#[derive(Debug, Parser)]
+#[command(name = "satrise", version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a scenario (the embedded default without a file); print a summary, write
+    /// `log.csv` and SVG plots.
+    Run {
+        /// A scenario TOML file (default: the embedded default scenario).
+        scenario: Option<PathBuf>,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Print the default scenario's TOML and exit.
+        #[arg(long)]
+        print_default: bool,
+    },
+    /// Check the paper's conditions (23)-(26) for given gains, or design gains.
+    Gains(GainsArgs),
+}
+
+/// Arguments of `satrise gains`.
+#[derive(Debug, Args)]
+pub struct GainsArgs {
+    /// Torque limits gamma1 per joint, comma-separated (N m).
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub gamma1: Vec<f64>,
+    /// Lower bound of M's eigenvalues, m_lower.
+    #[arg(long)]
+    pub m_lower: f64,
+    /// Bound zeta_Nd1 on ||Nd||.
+    #[arg(long)]
+    pub zeta_nd1: f64,
+    /// Bound zeta_Nd2 on ||Nd'||.
+    #[arg(long)]
+    pub zeta_nd2: f64,
+    /// zeta (default: chosen by the designer, or the middle of the admissible interval).
+    #[arg(long)]
+    pub zeta: Option<f64>,
+    /// alpha1 (fixed; required with --check).
+    #[arg(long)]
+    pub alpha1: Option<f64>,
+    /// alpha2.
+    #[arg(long)]
+    pub alpha2: Option<f64>,
+    /// alpha3.
+    #[arg(long)]
+    pub alpha3: Option<f64>,
+    /// gamma2.
+    #[arg(long)]
+    pub gamma2: Option<f64>,
+    /// beta.
+    #[arg(long)]
+    pub beta: Option<f64>,
+    /// Only check the given gains (all of alpha1..beta required) instead of designing.
+    #[arg(long)]
+    pub check: bool,
+    /// Designer margin (> 1).
+    #[arg(long, default_value_t = 1.5)]
+    pub margin: f64,
+}
+
+/// Runs the CLI on `args` (without the program name), writing to `out`/`err`; returns the
+/// exit code.
+pub fn main_with<I: IntoIterator<Item = String>>(
+    args: I,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> i32 {
+    let cli = match Cli::try_parse_from(std::iter::once("satrise".to_string()).chain(args)) {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = write!(err, "{e}");
+            return if e.use_stderr() { 2 } else { 0 };
+        }
+    };
+    let result = match cli.command {
+        Command::Run {
+            scenario,
+            out: dir,
+            print_default,
+        } => {
+            if print_default {
+                let _ = write!(out, "{}", crate::scenario::DEFAULT_SCENARIO);
+                return 0;
+            }
+            run(scenario.as_deref(), &dir, out, err)
+        }
+        Command::Gains(a) => gains(&a, out),
+    };
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            let _ = writeln!(err, "error: {e}");
+            1
+        }
+    }
+}
+
+/// A progress bar on stderr, drawn only when stderr is a terminal.
+fn progress_bar() -> impl FnMut(f64) {
+    let tty = std::io::stderr().is_terminal();
+    let mut last = -1_i64;
+    move |f: f64| {
+        if !tty {
+            return;
+        }
+        #[allow(clippy::cast_possible_truncation)]
+        let pct = (f * 100.0).round() as i64;
+        if pct != last {
+            last = pct;
+            #[allow(clippy::cast_sign_loss)]
+            let filled = (pct / 4).clamp(0, 25) as usize;
+            eprint!(
+                "\r[{}{}] {pct:3}%",
+                "#".repeat(filled),
+                " ".repeat(25 - filled)
+            );
+            if pct >= 100 {
+                eprintln!();
+            }
+        }
+    }
+}
+
+fn run(
+    path: Option<&Path>,
+    dir: &Path,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), String> {
+    let (scenario, base, name) = match path {
+        Some(p) => (
+            Scenario::from_file(p).map_err(|e| e.to_string())?,
+            p.parent().map(Path::to_path_buf).unwrap_or_default(),
+            p.display().to_string(),
+        ),
+        None => (
+            Scenario::default_scenario().map_err(|e| e.to_string())?,
+            PathBuf::from("."),
+            "default (embedded)".to_string(),
+        ),
+    };
+    let mut built = scenario
+        .build(&base)
+        .map_err(|e: ScenarioError| e.to_string())?;
+    let started = std::time::Instant::now();
+    let result = built.run(&mut progress_bar()).map_err(|e| e.to_string())?;
+    let wall = started.elapsed().as_secs_f64();
+    let _ = writeln!(err, "simulated {} s in {wall:.3} s", built.options.duration);
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let csv = dir.join("log.csv");
+    std::fs::write(&csv, result.log.to_csv())
+        .map_err(|e| format!("cannot write {}: {e}", csv.display()))?;
+    let plots = write_plots(&result, dir)?;
+    let _ = write!(out, "{}", summary(&name, &result));
+    let _ = writeln!(out, "wrote {}", csv.display());
+    for p in plots {
+        let _ = writeln!(out, "wrote {}", p.display());
+    }
+    Ok(())
+}
+
+/// The summary table of a run.
+pub fn summary(name: &str, r: &SimResult) -> String {
+    let m = &r.metrics;
+    let mut s = String::new();
+    let _ = writeln!(s, "scenario: {name}");
+    let _ = writeln!(s, "{:<40} {:>14}", "metric", "value");
+    let _ = writeln!(
+        s,
+        "{:<40} {:>14.3e}",
+        format!("RMS |e1| from t = {:.2} s (rad)", m.window_start),
+        m.rms_e1
+    );
+    let _ = writeln!(
+        s,
+        "{:<40} {:>14.3e}",
+        "max |e1_i| in that window (rad)", m.max_e1
+    );
+    let _ = writeln!(
+        s,
+        "{:<40} {:>14.3e}",
+        "max |e1_i| over the run (rad)", m.max_e1_overall
+    );
+    for (i, (u, l)) in m.max_u.iter().zip(m.limit.iter()).enumerate() {
+        let _ = writeln!(
+            s,
+            "{:<40} {:>14}",
+            format!("max |u_{i}| / gamma1_{i} (N m)"),
+            format!("{u:.3} / {l:.3}")
+        );
+    }
+    let _ = writeln!(
+        s,
+        "{:<40} {:>13.2}%",
+        "time near saturation (>= 95%)",
+        100.0 * m.saturation_share
+    );
+    let last = m
+        .last_saturated
+        .map_or("never".into(), |t| format!("{t:.3}"));
+    let _ = writeln!(s, "{:<40} {:>14}", "last near-saturated sample (s)", last);
+    let _ = writeln!(
+        s,
+        "{:<40} {:>14.3}",
+        "control energy sum |u|^2 dt", m.control_energy
+    );
+    let _ = writeln!(s, "{:<40} {:>14}", "bound violations", m.bound_violations);
+    if let Some(mon) = &r.monitor {
+        let _ = writeln!(
+            s,
+            "{:<40} {:>14}",
+            "Lyapunov monitor: P >= 0",
+            yes_no(mon.p_nonnegative)
+        );
+        let _ = writeln!(s, "{:<40} {:>14.3e}", "  min P", mon.p_min.0);
+        let _ = writeln!(
+            s,
+            "{:<40} {:>14}",
+            "  V_L non-increasing",
+            yes_no(mon.v_non_increasing)
+        );
+        if let Some(t) = mon.first_v_increase {
+            let _ = writeln!(
+                s,
+                "{:<40} {:>14}",
+                "  V_L increases (steps, first at s)",
+                format!("{} @ {t:.3}", mon.v_increases)
+            );
+        }
+        let b = &mon.measured_bounds;
+        let _ = writeln!(
+            s,
+            "{:<40} {:>14}",
+            "  measured m_lower, zeta_Nd1, zeta_Nd2",
+            format!("{:.3}, {:.3}, {:.3}", b.m_lower, b.zeta_nd1, b.zeta_nd2)
+        );
+        if let Some(c) = &mon.conditions {
+            s.push_str(&conditions_table(c, mon.zeta));
+        }
+    }
+    s
+}
+
+fn yes_no(b: bool) -> &'static str {
+    if b { "yes" } else { "NO" }
+}
+
+/// The conditions as a table.
+pub fn conditions_table(c: &ConditionReport<f64>, zeta: f64) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "  conditions with zeta = {zeta:.4}:");
+    for ch in &c.checks {
+        let _ = writeln!(
+            s,
+            "    {:<46} {:>5}  lhs {:>11.4} rhs {:>11.4}",
+            ch.condition.text(),
+            if ch.holds() { "holds" } else { "FAILS" },
+            ch.lhs,
+            ch.rhs
+        );
+    }
+    let _ = writeln!(
+        s,
+        "    lambda (24) = {:.4}, gamma_a = {:.4}, gamma_b = {:.4}",
+        c.lambda, c.gamma_a, c.gamma_b
+    );
+    if !c.uniform_gamma1 {
+        let _ = writeln!(
+            s,
+            "    (per-joint gamma1: conservative extremes, outside the paper's proof)"
+        );
+    }
+    s
+}
+
+fn write_plots(r: &SimResult, dir: &Path) -> Result<Vec<PathBuf>, String> {
+    let log = &r.log;
+    let n = log.dof;
+    let mut written = vec![];
+    let mut save = |fig: Figure, name: &str| -> Result<(), String> {
+        let p = dir.join(name);
+        fig.write_svg(&p)
+            .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        written.push(p);
+        Ok(())
+    };
+    let mut tracking = Figure::new("Tracking: q and qd").xlabel("t (s)");
+    let mut error = Figure::new("Tracking error e1 = qd - q").xlabel("t (s)");
+    let mut torque = Figure::new("Torque u with its bound gamma1").xlabel("t (s)");
+    for i in 0..n {
+        tracking = tracking
+            .subplot(format!("joint {i} (rad)"))
+            .line(format!("q_{i}"), &log.t, &log.joint(&log.q, i))
+            .line(format!("qd_{i}"), &log.t, &log.joint(&log.qd, i));
+        error = error.subplot(format!("e1_{i} (rad)")).line(
+            format!("e1_{i}"),
+            &log.t,
+            &log.joint(&log.e1, i),
+        );
+        let bound = r.metrics.limit.get(i).copied().unwrap_or(0.0);
+        torque = torque
+            .subplot(format!("u_{i} (N m)"))
+            .line(format!("u_{i}"), &log.t, &log.joint(&log.u, i))
+            .symmetric_bound(format!("+-gamma1_{i}"), bound);
+    }
+    save(tracking, "tracking.svg")?;
+    save(error, "error.svg")?;
+    save(torque, "torque.svg")?;
+    if let Some(mon) = &r.monitor {
+        let fig = Figure::new("Lyapunov monitor")
+            .xlabel("t (s)")
+            .subplot("V_L (31)")
+            .line("V_L", &mon.t, &mon.v_l)
+            .subplot("P (29)")
+            .line("P", &mon.t, &mon.p)
+            .hline("0", 0.0);
+        save(fig, "lyapunov.svg")?;
+    }
+    Ok(written)
+}
+
+fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
+    let gamma1 = DVector::from_vec(a.gamma1.clone());
+    let bounds = Bounds {
+        m_lower: a.m_lower,
+        zeta_nd1: a.zeta_nd1,
+        zeta_nd2: a.zeta_nd2,
+    };
+    if a.check {
+        let need = |v: Option<f64>, name: &str| v.ok_or_else(|| format!("--check needs --{name}"));
+        let g = Gains::<f64, Dyn>::new(
+            need(a.alpha1, "alpha1")?,
+            need(a.alpha2, "alpha2")?,
+            need(a.alpha3, "alpha3")?,
+            gamma1,
+            need(a.gamma2, "gamma2")?,
+            need(a.beta, "beta")?,
+        )
+        .map_err(|e| e.to_string())?;
+        let zeta = a.zeta.unwrap_or_else(|| {
+            let upper = 4.0 * (g.alpha3() - 0.5) / g.gamma1_max().powi(2);
+            if upper > 0.0 {
+                (upper / g.gamma2()).sqrt().sqrt()
+            } else {
+                (2.0 / g.gamma1_max()).sqrt()
+            }
+        });
+        let r = check_conditions(&g, &bounds, zeta, 0.5).map_err(|e| e.to_string())?;
+        let _ = write!(out, "{}", conditions_table(&r, zeta));
+        let _ = writeln!(out, "all conditions hold: {}", yes_no(r.all_hold()));
+        return if r.all_hold() {
+            Ok(())
+        } else {
+            Err("some conditions fail".into())
+        };
+    }
+    let spec = DesignSpec {
+        zeta: a.zeta,
+        margin: a.margin,
+        alpha1: a.alpha1,
+        alpha2: a.alpha2,
+        alpha3: a.alpha3,
+        gamma2: a.gamma2,
+        beta: a.beta,
+        ..DesignSpec::new(bounds)
+    };
+    let d = design_gains(gamma1, &spec).map_err(|e| e.to_string())?;
+    let g = &d.gains;
+    let _ = writeln!(
+        out,
+        "alpha1 = {}\nalpha2 = {}\nalpha3 = {}\ngamma1 = {:?}\ngamma2 = {}\nbeta = {}",
+        g.alpha1(),
+        g.alpha2(),
+        g.alpha3(),
+        g.gamma1().as_slice(),
+        g.gamma2(),
+        g.beta()
+    );
+    let _ = write!(out, "{}", conditions_table(&d.report, d.zeta));
+    Ok(())
+}

@@ -1,0 +1,171 @@
+//! The signals of a run, sample by sample, stored flat (row-major: sample, then joint).
+
+use std::fmt::Write as _;
+
+use nalgebra::{DVector, Dyn};
+use satrise_core::State;
+
+/// One logged sample, borrowed from the simulator's buffers.
+pub struct LogRow<'a> {
+    /// Time in s.
+    pub t: f64,
+    /// True positions.
+    pub q: &'a DVector<f64>,
+    /// True velocities.
+    pub qdot: &'a DVector<f64>,
+    /// Desired positions.
+    pub qd: &'a DVector<f64>,
+    /// Desired velocities.
+    pub qd_dot: &'a DVector<f64>,
+    /// True tracking error `qd - q`.
+    pub e1: &'a DVector<f64>,
+    /// The controller's filtered error `e2` (from its measurements).
+    pub e2: &'a DVector<f64>,
+    /// Torque applied to the plant (after any actuator clamp).
+    pub u: &'a DVector<f64>,
+    /// Torque the controller commanded.
+    pub u_commanded: &'a DVector<f64>,
+    /// Controller state `(w, s)`.
+    pub state: &'a State<f64, Dyn>,
+}
+
+/// Every logged signal of a run. Each signal is a flat vector of `len() * dof()` values,
+/// sample-major: joint `i` of sample `k` is at `k * dof + i`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Log {
+    /// Number of joints.
+    pub dof: usize,
+    /// Sample times in s.
+    pub t: Vec<f64>,
+    /// True positions `q` (rad).
+    pub q: Vec<f64>,
+    /// True velocities `q'` (rad/s).
+    pub qdot: Vec<f64>,
+    /// Desired positions `qd`.
+    pub qd: Vec<f64>,
+    /// Desired velocities `qd'`.
+    pub qd_dot: Vec<f64>,
+    /// Tracking error `e1 = qd - q` (6), from the true state.
+    pub e1: Vec<f64>,
+    /// Filtered error `e2` (7) as the controller computed it.
+    pub e2: Vec<f64>,
+    /// Applied torque `u` (N m).
+    pub u: Vec<f64>,
+    /// Commanded torque (equal to `u` unless an actuator clamp acted).
+    pub u_commanded: Vec<f64>,
+    /// Controller state `w = Tanh(v)`.
+    pub w: Vec<f64>,
+    /// Controller state `s = Tanh(ef)`.
+    pub s: Vec<f64>,
+}
+
+/// The names of the per-joint signals, in CSV column order.
+pub const SIGNALS: [&str; 10] = [
+    "q",
+    "qdot",
+    "qd",
+    "qd_dot",
+    "e1",
+    "e2",
+    "u",
+    "u_commanded",
+    "w",
+    "s",
+];
+
+impl Log {
+    /// An empty log for `dof` joints with room for `capacity` samples.
+    pub fn new(dof: usize, capacity: usize) -> Self {
+        let v = || Vec::with_capacity(capacity * dof);
+        Self {
+            dof,
+            t: Vec::with_capacity(capacity),
+            q: v(),
+            qdot: v(),
+            qd: v(),
+            qd_dot: v(),
+            e1: v(),
+            e2: v(),
+            u: v(),
+            u_commanded: v(),
+            w: v(),
+            s: v(),
+        }
+    }
+
+    /// Appends one sample.
+    #[allow(clippy::needless_pass_by_value)]
+    pub fn push(&mut self, row: LogRow<'_>) {
+        self.t.push(row.t);
+        self.q.extend(row.q.iter());
+        self.qdot.extend(row.qdot.iter());
+        self.qd.extend(row.qd.iter());
+        self.qd_dot.extend(row.qd_dot.iter());
+        self.e1.extend(row.e1.iter());
+        self.e2.extend(row.e2.iter());
+        self.u.extend(row.u.iter());
+        self.u_commanded.extend(row.u_commanded.iter());
+        self.w.extend(row.state.w.iter());
+        self.s.extend(row.state.s.iter());
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Whether the log has no sample.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// A signal by name (one of [`SIGNALS`]).
+    pub fn signal(&self, name: &str) -> Option<&[f64]> {
+        Some(match name {
+            "q" => &self.q,
+            "qdot" => &self.qdot,
+            "qd" => &self.qd,
+            "qd_dot" => &self.qd_dot,
+            "e1" => &self.e1,
+            "e2" => &self.e2,
+            "u" => &self.u,
+            "u_commanded" => &self.u_commanded,
+            "w" => &self.w,
+            "s" => &self.s,
+            _ => return None,
+        })
+    }
+
+    /// Joint `joint` of a flat signal, as a new vector over samples.
+    pub fn joint(&self, signal: &[f64], joint: usize) -> Vec<f64> {
+        signal
+            .iter()
+            .skip(joint)
+            .step_by(self.dof.max(1))
+            .copied()
+            .collect()
+    }
+
+    /// The log as CSV: a header `t,q_0,..,q_{n-1},qdot_0,...` then one row per sample,
+    /// numbers in Rust's shortest round-trip form (so a reader recovers them exactly).
+    pub fn to_csv(&self) -> String {
+        let mut out = String::from("t");
+        for name in SIGNALS {
+            for i in 0..self.dof {
+                let _ = write!(out, ",{name}_{i}");
+            }
+        }
+        out.push('\n');
+        for (k, t) in self.t.iter().enumerate() {
+            let _ = write!(out, "{t:?}");
+            for name in SIGNALS {
+                let sig = self.signal(name).unwrap_or(&[]);
+                for v in sig.iter().skip(k * self.dof).take(self.dof) {
+                    let _ = write!(out, ",{v:?}");
+                }
+            }
+            out.push('\n');
+        }
+        out
+    }
+}

@@ -1,0 +1,308 @@
+//! The Lyapunov monitor: `V_L(t)` (31) and `P(t)` (29) of the paper along a run, computed
+//! from the plant's truth model, as a numerical check of the proof.
+//!
+//! ```text
+//! V_L = sum ln cosh(e1_i) + sum ln cosh(e2_i) + 1/2 e2'e2 + 1/2 r' M r + 1/2 s's + P
+//! P'  = -r' (Nd - beta G1 sgn(e2)),   P(0) = beta sum gamma1_i |e2_i(0)| - e2(0)' Nd(0)
+//! r   = e2' + a2 Tanh(e2) + a3 e2,    e2' = e1'' + a1 Sech2(e1) e1' + s'
+//! Nd  = d/dt (Sd + d),                Sd = M(qd) qd'' + Vm(qd, qd') qd' + G(qd) + F(qd')
+//! ```
+//!
+//! `q''` is known in simulation, so `r` is computable. `Sd'` and `Sd''` are central finite
+//! differences in time of the plant's inverse dynamics along the desired trajectory (step
+//! `1e-4` s); `d'`, `d''` are analytic. `P` is integrated by the trapezoid rule between samples.
+
+use nalgebra::{DMatrix, DVector, Dyn};
+use satrise_core::math::{ln_cosh, sech2_from_tanh, sgn};
+use satrise_core::{Bounds, ConditionReport, Gains, State, check_conditions};
+
+use crate::disturbance::{Disturbance, DisturbanceSample};
+use crate::plant::Plant;
+use crate::trajectory::{Trajectory, TrajectorySample};
+
+/// The truth the monitor evaluates against.
+pub struct Truth<'a, P: Plant> {
+    /// The true plant.
+    pub plant: &'a P,
+    /// The desired trajectory.
+    pub trajectory: &'a dyn Trajectory,
+    /// The disturbance.
+    pub disturbance: &'a dyn Disturbance,
+}
+
+/// Finite-difference step (s) for `Sd'` and `Sd''`.
+const FD_STEP: f64 = 1e-4;
+
+/// What the monitor found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MonitorReport {
+    /// Sample times (s).
+    pub t: Vec<f64>,
+    /// `V_L(t)` (31).
+    pub v_l: Vec<f64>,
+    /// `P(t)` (29).
+    pub p: Vec<f64>,
+    /// `||Nd(t)||`.
+    pub nd_norm: Vec<f64>,
+    /// `||Nd'(t)||`.
+    pub nd_dot_norm: Vec<f64>,
+    /// Relative tolerance used: a step counts as an increase of `V_L` when
+    /// `V_L(t_k+1) - V_L(t_k) > tolerance * V_L(0)`, and `P` as negative below
+    /// `-tolerance * V_L(0)`.
+    pub tolerance: f64,
+    /// Smallest `P` and when.
+    pub p_min: (f64, f64),
+    /// Whether `P >= 0` held within the tolerance at every sample.
+    pub p_nonnegative: bool,
+    /// Largest one-step increase of `V_L` and when (the step's start time).
+    pub v_increase_max: (f64, f64),
+    /// Number of steps where `V_L` increased beyond the tolerance.
+    pub v_increases: usize,
+    /// First time `V_L` increased beyond the tolerance, if ever.
+    pub first_v_increase: Option<f64>,
+    /// Whether `V_L` was non-increasing within the tolerance.
+    pub v_non_increasing: bool,
+    /// The bounds measured along the run: smallest eigenvalue of `M(q)` seen, max `||Nd||`,
+    /// max `||Nd'||` (estimates of `m_lower`, zeta_Nd1, zeta_Nd2 for this run only).
+    pub measured_bounds: Bounds<f64>,
+    /// The zeta used for the conditions (the middle of the admissible interval when it
+    /// exists).
+    pub zeta: f64,
+    /// (23)-(26) for the gains and the measured bounds.
+    pub conditions: Option<ConditionReport<f64>>,
+}
+
+impl MonitorReport {
+    /// Whether the run is consistent with the proof: conditions hold, `P >= 0`, `V_L`
+    /// non-increasing (all within the tolerance).
+    pub fn consistent(&self) -> bool {
+        self.p_nonnegative
+            && self.v_non_increasing
+            && self
+                .conditions
+                .as_ref()
+                .is_some_and(ConditionReport::all_hold)
+    }
+}
+
+/// Accumulates the monitor along a run (allocates per sample only to append to its series).
+pub struct LyapunovMonitor {
+    gains: Gains<f64, Dyn>,
+    e1: DVector<f64>,
+    e1d: DVector<f64>,
+    e2: DVector<f64>,
+    r: DVector<f64>,
+    mr: DVector<f64>,
+    nd: DVector<f64>,
+    nd_dot: DVector<f64>,
+    sd: [DVector<f64>; 3],
+    m: DMatrix<f64>,
+    reference: TrajectorySample,
+    dist: DisturbanceSample,
+    last_pdot: Option<f64>,
+    p: f64,
+    m_lower: f64,
+    report: MonitorReport,
+}
+
+fn zeta_for(gains: &Gains<f64, Dyn>) -> f64 {
+    let g = gains.gamma1_max();
+    let a3 = gains.alpha3();
+    if a3 > 0.5 {
+        let upper = 4.0 * (a3 - 0.5) / (g * g);
+        let lower = 1.0 / gains.gamma2();
+        (upper * lower).sqrt().sqrt()
+    } else {
+        (2.0 / g).sqrt()
+    }
+}
+
+impl LyapunovMonitor {
+    /// A monitor for a plant with the controller's gains; default tolerance `1e-4`.
+    pub fn new<P: Plant>(plant: &P, gains: &Gains<f64, Dyn>) -> Self {
+        let n = plant.dof();
+        let v = || DVector::zeros(n);
+        Self {
+            gains: gains.clone(),
+            e1: v(),
+            e1d: v(),
+            e2: v(),
+            r: v(),
+            mr: v(),
+            nd: v(),
+            nd_dot: v(),
+            sd: [v(), v(), v()],
+            m: DMatrix::zeros(n, n),
+            reference: TrajectorySample::new(n),
+            dist: DisturbanceSample::new(n),
+            last_pdot: None,
+            p: 0.0,
+            m_lower: f64::INFINITY,
+            report: MonitorReport {
+                t: vec![],
+                v_l: vec![],
+                p: vec![],
+                nd_norm: vec![],
+                nd_dot_norm: vec![],
+                tolerance: 1e-4,
+                p_min: (f64::INFINITY, 0.0),
+                p_nonnegative: true,
+                v_increase_max: (f64::NEG_INFINITY, 0.0),
+                v_increases: 0,
+                first_v_increase: None,
+                v_non_increasing: true,
+                measured_bounds: Bounds {
+                    m_lower: 0.0,
+                    zeta_nd1: 0.0,
+                    zeta_nd2: 0.0,
+                },
+                zeta: zeta_for(gains),
+                conditions: None,
+            },
+        }
+    }
+
+    /// Sd at t - h, t, t + h into self.sd; the trajectory sample at t stays in self.reference.
+    fn desired_inverse_dynamics<P: Plant>(
+        &mut self,
+        truth: &Truth<'_, P>,
+        ws: &mut P::Workspace,
+        t: f64,
+    ) {
+        for (k, dt) in [(0usize, -FD_STEP), (2, FD_STEP), (1, 0.0)] {
+            truth.trajectory.eval(t + dt, &mut self.reference);
+            if let Some(out) = self.sd.get_mut(k) {
+                truth.plant.inverse_dynamics(
+                    ws,
+                    &self.reference.q,
+                    &self.reference.qd,
+                    &self.reference.qdd,
+                    out,
+                );
+            }
+        }
+    }
+
+    /// Adds the sample at `t` with the true state, the true acceleration and the
+    /// controller's state.
+    #[allow(clippy::too_many_arguments, clippy::similar_names)]
+    pub fn observe<P: Plant>(
+        &mut self,
+        truth: &Truth<'_, P>,
+        t: f64,
+        q: &DVector<f64>,
+        qdot: &DVector<f64>,
+        qddot: &DVector<f64>,
+        state: &State<f64, Dyn>,
+    ) {
+        let mut ws = truth.plant.workspace();
+        self.desired_inverse_dynamics(truth, &mut ws, t);
+        truth.disturbance.eval(t, &mut self.dist);
+        let [sd_minus, sd_0, sd_plus] = &self.sd;
+        let h = FD_STEP;
+        for ((((nd, ndd), (a, b)), c), (d1, d2)) in self
+            .nd
+            .iter_mut()
+            .zip(self.nd_dot.iter_mut())
+            .zip(sd_minus.iter().zip(sd_0.iter()))
+            .zip(sd_plus.iter())
+            .zip(self.dist.dd.iter().zip(self.dist.ddd.iter()))
+        {
+            *nd = (c - a) / (2.0 * h) + d1;
+            *ndd = (c - 2.0 * b + a) / (h * h) + d2;
+        }
+        let g = &self.gains;
+        let (a1, a2, a3, g2, beta) = (g.alpha1(), g.alpha2(), g.alpha3(), g.gamma2(), g.beta());
+        let r = &self.reference;
+        let mut sum_lc = 0.0;
+        let mut s_sq = 0.0;
+        let mut pdot = 0.0;
+        for i in 0..q.len() {
+            let at = |v: &DVector<f64>| v.get(i).copied().unwrap_or(0.0);
+            let e1 = at(&r.q) - at(q);
+            let e1d = at(&r.qd) - at(qdot);
+            let e1dd = at(&r.qdd) - at(qddot);
+            let s = at(&state.s);
+            let gi = at(g.gamma1());
+            let t1 = e1.tanh();
+            let e2 = e1d + a1 * t1 + s;
+            let sdot = -gi * e2 + t1 - g2 * s;
+            let e2d = e1dd + a1 * sech2_from_tanh(t1) * e1d + sdot;
+            let ri = e2d + a2 * e2.tanh() + a3 * e2;
+            sum_lc += ln_cosh(e1) + ln_cosh(e2) + 0.5 * e2 * e2;
+            s_sq += s * s;
+            pdot -= ri * (at(&self.nd) - beta * gi * sgn(e2));
+            if let (Some(x), Some(y), Some(z)) =
+                (self.e1.get_mut(i), self.e2.get_mut(i), self.r.get_mut(i))
+            {
+                *x = e1;
+                *y = e2;
+                *z = ri;
+            }
+            if let Some(x) = self.e1d.get_mut(i) {
+                *x = e1d;
+            }
+        }
+        truth.plant.mass_matrix(&mut ws, q, &mut self.m);
+        self.mr.gemv(1.0, &self.m, &self.r, 0.0);
+        let rmr = self.r.dot(&self.mr);
+        let min_eig = self.m.clone().symmetric_eigenvalues().min();
+        self.m_lower = self.m_lower.min(min_eig);
+        match self.last_pdot {
+            None => {
+                // P(0) = beta sum gamma1_i |e2_i(0)| - e2(0)' Nd(0).
+                self.p = self
+                    .e2
+                    .iter()
+                    .zip(g.gamma1().iter())
+                    .map(|(e, gi)| beta * gi * e.abs())
+                    .sum::<f64>()
+                    - self.e2.dot(&self.nd);
+            }
+            Some(prev) => {
+                let dt = t - self.report.t.last().copied().unwrap_or(t);
+                self.p += 0.5 * (prev + pdot) * dt;
+            }
+        }
+        self.last_pdot = Some(pdot);
+        let v = sum_lc + 0.5 * rmr + 0.5 * s_sq + self.p;
+        let rep = &mut self.report;
+        let scale = rep.v_l.first().copied().unwrap_or(v).abs().max(1e-12);
+        let tol = rep.tolerance * scale;
+        if let (Some(&prev), Some(&tp)) = (rep.v_l.last(), rep.t.last()) {
+            let inc = v - prev;
+            if inc > rep.v_increase_max.0 {
+                rep.v_increase_max = (inc, tp);
+            }
+            if inc > tol {
+                rep.v_increases += 1;
+                rep.first_v_increase.get_or_insert(tp);
+                rep.v_non_increasing = false;
+            }
+        }
+        if self.p < rep.p_min.0 {
+            rep.p_min = (self.p, t);
+        }
+        if self.p < -tol {
+            rep.p_nonnegative = false;
+        }
+        rep.t.push(t);
+        rep.v_l.push(v);
+        rep.p.push(self.p);
+        rep.nd_norm.push(self.nd.norm());
+        rep.nd_dot_norm.push(self.nd_dot.norm());
+    }
+
+    /// The report, with (23)-(26) checked against the bounds measured along the run.
+    pub fn finish(mut self) -> MonitorReport {
+        let rep = &mut self.report;
+        let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+        rep.measured_bounds = Bounds {
+            m_lower: self.m_lower,
+            zeta_nd1: max(&rep.nd_norm),
+            zeta_nd2: max(&rep.nd_dot_norm),
+        };
+        rep.conditions = check_conditions(&self.gains, &rep.measured_bounds, rep.zeta, 0.5).ok();
+        self.report
+    }
+}

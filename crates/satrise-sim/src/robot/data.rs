@@ -1,0 +1,121 @@
+//! The [`Data`] workspace: every buffer the algorithms write, preallocated from a [`Model`].
+
+use nalgebra::{DMatrix, DVector, Matrix6};
+
+use super::model::Model;
+use super::spatial::{Force, Motion, Se3, SpatialInertia};
+
+/// Workspace for the algorithms of one [`Model`] (Pinocchio's `Data`). Build it once with
+/// [`Data::new`]; algorithms then allocate nothing. All spatial quantities are expressed in
+/// the world (root link) frame, at its origin.
+#[derive(Clone, Debug)]
+pub struct Data {
+    pub(crate) nv: usize,
+    /// `oMi`: world placement of each body (joint) frame.
+    pub(crate) placements: Vec<Se3>,
+    /// Joint motion subspace `S_i` (world frame).
+    pub(crate) s: Vec<Motion>,
+    /// `v_i x S_i` = d/dt `S_i` (world frame).
+    pub(crate) sdot: Vec<Motion>,
+    /// Body twists (world frame).
+    pub(crate) v: Vec<Motion>,
+    /// Body spatial accelerations (world frame).
+    pub(crate) a: Vec<Motion>,
+    /// Body forces, accumulated over subtrees in backward passes.
+    pub(crate) f: Vec<Force>,
+    /// Body inertias (world frame).
+    pub(crate) body_inertia: Vec<SpatialInertia>,
+    /// Composite (subtree) inertias (world frame).
+    pub(crate) composite: Vec<SpatialInertia>,
+    /// Composite Coriolis splitting matrices `B` (world frame).
+    pub(crate) composite_b: Vec<Matrix6<f64>>,
+    pub(crate) mass: DMatrix<f64>,
+    pub(crate) coriolis: DMatrix<f64>,
+    pub(crate) mass_dot: DMatrix<f64>,
+    pub(crate) cholesky: DMatrix<f64>,
+    pub(crate) tau: DVector<f64>,
+    pub(crate) coriolis_product: DVector<f64>,
+    pub(crate) gravity: DVector<f64>,
+    pub(crate) qddot: DVector<f64>,
+    pub(crate) friction: DVector<f64>,
+}
+
+impl Data {
+    /// A workspace sized for `model` (allocates).
+    pub fn new(model: &Model) -> Self {
+        let n = model.dof();
+        Self {
+            nv: n,
+            placements: vec![Se3::identity(); n],
+            s: vec![Motion::zero(); n],
+            sdot: vec![Motion::zero(); n],
+            v: vec![Motion::zero(); n],
+            a: vec![Motion::zero(); n],
+            f: vec![Force::zero(); n],
+            body_inertia: vec![SpatialInertia::default(); n],
+            composite: vec![SpatialInertia::default(); n],
+            composite_b: vec![Matrix6::zeros(); n],
+            mass: DMatrix::zeros(n, n),
+            coriolis: DMatrix::zeros(n, n),
+            mass_dot: DMatrix::zeros(n, n),
+            cholesky: DMatrix::zeros(n, n),
+            tau: DVector::zeros(n),
+            coriolis_product: DVector::zeros(n),
+            gravity: DVector::zeros(n),
+            qddot: DVector::zeros(n),
+            friction: DVector::zeros(n),
+        }
+    }
+
+    /// Number of generalized velocities this workspace was built for.
+    pub fn dof(&self) -> usize {
+        self.nv
+    }
+
+    /// World placements `oMi` of the body frames (after [`forward_kinematics`](super::forward_kinematics) or any algorithm).
+    pub fn placements(&self) -> &[Se3] {
+        &self.placements
+    }
+
+    /// Body twists in the world frame (after an algorithm that takes `qdot`).
+    pub fn velocities(&self) -> &[Motion] {
+        &self.v
+    }
+
+    /// `M(q)` (after [`crba`](super::crba), [`dynamics_terms`](super::dynamics_terms),
+    /// [`coriolis_matrix`](super::coriolis_matrix) or [`forward_dynamics`](super::forward_dynamics)).
+    pub fn mass_matrix(&self) -> &DMatrix<f64> {
+        &self.mass
+    }
+
+    /// `C(q, q')` (after [`coriolis_matrix`](super::coriolis_matrix)).
+    pub fn coriolis_matrix(&self) -> &DMatrix<f64> {
+        &self.coriolis
+    }
+
+    /// `Mdot(q, q')` (after [`mass_matrix_dot`](super::mass_matrix_dot)).
+    pub fn mass_matrix_dot(&self) -> &DMatrix<f64> {
+        &self.mass_dot
+    }
+
+    /// `tau` (after [`rnea`](super::rnea)).
+    pub fn tau(&self) -> &DVector<f64> {
+        &self.tau
+    }
+
+    /// `C(q, q') q'` (after [`coriolis_product`](super::coriolis_product) or
+    /// [`dynamics_terms`](super::dynamics_terms)).
+    pub fn coriolis_product(&self) -> &DVector<f64> {
+        &self.coriolis_product
+    }
+
+    /// `G(q)` (after [`gravity`](super::gravity) or [`dynamics_terms`](super::dynamics_terms)).
+    pub fn gravity(&self) -> &DVector<f64> {
+        &self.gravity
+    }
+
+    /// `q''` (after [`forward_dynamics`](super::forward_dynamics)).
+    pub fn qddot(&self) -> &DVector<f64> {
+        &self.qddot
+    }
+}

@@ -1,0 +1,64 @@
+//! Real robots: rigid-body dynamics of fixed-base kinematic trees loaded from URDF.
+//!
+//! Pinocchio's split: an immutable [`Model`] (tree, inertias, limits, friction, gravity) built
+//! from a URDF by [`Model::from_urdf_str`] / [`Model::from_urdf_file`] /
+//! [`Model::from_urdf_robot`], and a [`Data`] workspace built once by [`Data::new`]. The
+//! algorithms are free functions that write into `Data` and allocate nothing; each has a
+//! checked form returning [`RobotError::DimensionMismatch`] and an `_unchecked` twin:
+//!
+//! | function | result in `Data` |
+//! | --- | --- |
+//! | [`forward_kinematics`] | [`Data::placements`] |
+//! | [`rnea`] | [`Data::tau`] = `M q'' + C q' + G` |
+//! | [`crba`] | [`Data::mass_matrix`] |
+//! | [`coriolis_product`] | [`Data::coriolis_product`] = `C q'` |
+//! | [`gravity`] | [`Data::gravity`] |
+//! | [`dynamics_terms`] | `M`, `C q'` and `G` in one pass |
+//! | [`coriolis_matrix`] | [`Data::coriolis_matrix`] (Christoffel-consistent) and `M` |
+//! | [`mass_matrix_dot`] | [`Data::mass_matrix_dot`] = `C + C^T` |
+//! | [`forward_dynamics`] | [`Data::qddot`] (CRBA + Cholesky) |
+//! | [`energy`] | returned |
+//!
+//! [`friction`] is the smooth URDF friction `fd q' + fs tanh(k q')` and [`UrdfPlant`] puts it
+//! all behind the simulator's [`Plant`](crate::plant::Plant) trait.
+//!
+//! Conventions: spatial vectors `(linear, angular)` in the world (root link) frame at its
+//! origin; `q` holds angles (rad) for revolute and continuous joints (continuous joints are
+//! *not* Pinocchio's `(cos, sin)` pair) and displacements (m) for prismatic ones, in the
+//! depth-first order of [`Model::joint_names`]. Out of scope: floating bases, multi-DoF
+//! joints, closed loops, mimic coupling, collision geometry.
+
+mod coriolis_matrix;
+mod crba;
+mod data;
+mod dimension_check;
+mod dynamics_terms;
+mod energy;
+mod error;
+mod forward_dynamics;
+mod forward_kinematics;
+mod friction;
+mod gravity;
+mod model;
+mod model_options;
+mod rnea;
+pub mod spatial;
+mod urdf_loader;
+mod urdf_plant;
+
+pub use coriolis_matrix::{
+    coriolis_matrix, coriolis_matrix_unchecked, mass_matrix_dot, mass_matrix_dot_unchecked,
+};
+pub use crba::{crba, crba_unchecked};
+pub use data::Data;
+pub use dynamics_terms::{dynamics_terms, dynamics_terms_unchecked};
+pub use energy::{energy, energy_unchecked};
+pub use error::RobotError;
+pub use forward_dynamics::{forward_dynamics, forward_dynamics_unchecked};
+pub use forward_kinematics::{forward_kinematics, forward_kinematics_unchecked};
+pub use friction::{friction, friction_unchecked};
+pub use gravity::{gravity, gravity_unchecked};
+pub use model::{JointKind, Model};
+pub use model_options::{DEFAULT_FRICTION_SHARPNESS, DEFAULT_GRAVITY, ModelOptions};
+pub use rnea::{coriolis_product, coriolis_product_unchecked, rnea, rnea_unchecked};
+pub use urdf_plant::UrdfPlant;
