@@ -15,6 +15,7 @@
 pub mod any_plant;
 pub mod cli;
 pub mod disturbance;
+pub mod external;
 pub mod integrator;
 pub mod linalg;
 pub mod log;
