@@ -22,6 +22,14 @@ pub enum Input {
     Dt,
     /// A controller state `(w, s)` supplied by the caller.
     State,
+    /// Desired joint accelerations `qd''` (baselines).
+    QdDDot,
+    /// The model's bias torque `n(q, q') = Vm q' + G + F` (baselines).
+    Bias,
+    /// The model's gravity torque `G(q)` (baselines).
+    Gravity,
+    /// The caller's feedforward torque (baselines).
+    Feedforward,
 }
 
 impl Input {
@@ -36,6 +44,10 @@ impl Input {
             Self::MDot => "Mdot",
             Self::Dt => "dt",
             Self::State => "state",
+            Self::QdDDot => "qd''",
+            Self::Bias => "n",
+            Self::Gravity => "G",
+            Self::Feedforward => "feedforward",
         }
     }
 }
@@ -50,6 +62,10 @@ pub enum Signal {
     H,
     /// The right-hand side of `s' = -g1 e2 + Tanh(e1) - g2 s` (eq. 9).
     SDot,
+    /// A baseline's commanded torque, before its clamp.
+    Torque,
+    /// The integral of the RISE baseline.
+    Integral,
 }
 
 impl Signal {
@@ -59,6 +75,8 @@ impl Signal {
             Self::E2 => "e2",
             Self::H => "h",
             Self::SDot => "s'",
+            Self::Torque => "u",
+            Self::Integral => "integral",
         }
     }
 }
@@ -161,6 +179,20 @@ pub enum Param {
     GammaAFraction,
     /// The designer's safety margin (> 1).
     Margin,
+    /// ks, the RISE baseline's feedback gain.
+    Ks,
+    /// The proportional gains `Kp` of the PD and computed-torque baselines.
+    Kp,
+    /// The derivative gains `Kd` of the PD and computed-torque baselines.
+    Kd,
+    /// The proportional saturation levels `s_p` of the saturated PD baseline.
+    SatP,
+    /// The derivative saturation levels `s_d` of the saturated PD baseline.
+    SatD,
+    /// A baseline's per-joint torque limit (its output clamp).
+    Limit,
+    /// The number of joints of a baseline (at least 1).
+    Dof,
 }
 
 impl Param {
@@ -179,6 +211,13 @@ impl Param {
             Self::ZetaNd2 => "zeta_Nd2",
             Self::GammaAFraction => "gamma_a_fraction",
             Self::Margin => "margin",
+            Self::Ks => "ks",
+            Self::Kp => "Kp",
+            Self::Kd => "Kd",
+            Self::SatP => "s_p",
+            Self::SatD => "s_d",
+            Self::Limit => "limit",
+            Self::Dof => "dof",
         }
     }
 }

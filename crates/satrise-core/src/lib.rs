@@ -71,7 +71,7 @@
 //! ```
 #![no_std]
 #![cfg_attr(docsrs, feature(doc_cfg))]
-#![cfg_attr(test, allow(clippy::float_cmp))]
+#![cfg_attr(test, allow(clippy::float_cmp, clippy::unwrap_used))]
 
 #[cfg(feature = "std")]
 extern crate std;
