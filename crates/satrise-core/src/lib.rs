@@ -78,6 +78,7 @@ extern crate std;
 
 pub use nalgebra;
 
+pub mod baselines;
 pub mod conditions;
 pub mod controller;
 pub mod design;
@@ -87,6 +88,10 @@ pub mod law;
 pub mod math;
 pub mod spd;
 
+pub use baselines::{
+    AntiWindup, BaselineSample, ComputedTorque, ComputedTorqueSignals, PdFeedforward, PdGains,
+    PdSignals, Rise, RiseGains, RiseSignals, SaturatedPd,
+};
 pub use conditions::{Bounds, Check, ConditionReport, check_conditions};
 pub use controller::{Mode, SatRise};
 pub use design::{Design, DesignSpec, design_gains};

@@ -171,18 +171,6 @@ where
     }
 }
 
-/// The limit of a PD-type baseline: one entry per joint of `gains`, each finite and `> 0`.
-fn check_limit<T: RealField + Copy, D: Dim>(
-    limit: &OVector<T, D>,
-    n: usize,
-    param: Param,
-) -> Result<(), GainError>
-where
-    DefaultAllocator: Allocator<D>,
-{
-    check_gains(limit, n, param)
-}
-
 /// PD plus feedforward with a clamped output, `u = clamp(Kp e1 + Kd e1' + ff)` (see the
 /// [module docs](self)). Reads q, q', qd, qd' and `feedforward` of the sample.
 ///
@@ -231,7 +219,7 @@ where
     /// assert_eq!(out.u, Vector2::new(-3.0, 8.0)); // joint 2 clamped
     /// ```
     pub fn new(gains: PdGains<T, D>, limit: OVector<T, D>) -> Result<Self, GainError> {
-        check_limit(&limit, gains.dof(), Param::Limit)?;
+        check_gains(&limit, gains.dof(), Param::Limit)?;
         let dim = limit.shape_generic().0;
         Ok(Self {
             gains,
@@ -374,7 +362,7 @@ where
     /// use satrise_core::{BaselineSample, PdGains, SaturatedPd};
     /// use satrise_core::nalgebra::{Matrix2, Vector2};
     /// let gains = PdGains::new(Vector2::new(400.0, 100.0), Vector2::new(40.0, 10.0)).unwrap();
-    /// let (s_p, s_d) = (Vector2::new(20.0, 5.0), Vector2::new(10.0, 3.0));
+    /// let (s_p, s_d) = (Vector2::new(20.0_f64, 5.0), Vector2::new(10.0, 3.0));
     /// let mut ctrl = SaturatedPd::new(gains, s_p, s_d, Vector2::new(30.0, 8.0)).unwrap();
     /// let (q, z) = (Vector2::new(0.5, -0.5), Vector2::zeros());
     /// let m = Matrix2::zeros(); // not read by this controller
@@ -385,7 +373,7 @@ where
     /// let out = ctrl.update(&sample, 1e-3).unwrap();
     /// // |s_p tanh(kp e1 / s_p)| < s_p: the PD term stays below its level.
     /// assert!(out.proportional[0] > -20.0 && out.proportional[0] < -19.9);
-    /// assert!(out.u.iter().zip([30.0, 8.0]).all(|(u, l)| u.abs() <= l));
+    /// assert!(out.u.iter().zip([30.0_f64, 8.0]).all(|(u, l)| u.abs() <= l));
     /// ```
     pub fn new(
         gains: PdGains<T, D>,
@@ -394,9 +382,9 @@ where
         limit: OVector<T, D>,
     ) -> Result<Self, GainError> {
         let n = gains.dof();
-        check_limit(&s_p, n, Param::SatP)?;
-        check_limit(&s_d, n, Param::SatD)?;
-        check_limit(&limit, n, Param::Limit)?;
+        check_gains(&s_p, n, Param::SatP)?;
+        check_gains(&s_d, n, Param::SatD)?;
+        check_gains(&limit, n, Param::Limit)?;
         let dim = limit.shape_generic().0;
         Ok(Self {
             gains,

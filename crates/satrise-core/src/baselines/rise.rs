@@ -192,7 +192,7 @@ where
     /// use satrise_core::{AntiWindup, BaselineSample, Rise, RiseGains};
     /// use satrise_core::nalgebra::{Matrix2, U2, Vector2};
     /// let gains = RiseGains::new(20.0, 5.0, 2.0, 1.0).unwrap();
-    /// let limit = Vector2::new(30.0, 8.0);
+    /// let limit = Vector2::new(30.0_f64, 8.0);
     /// let mut ctrl =
     ///     Rise::new(gains, U2, Some(limit), AntiWindup::ConditionalIntegration).unwrap();
     /// let (q, z) = (Vector2::new(0.1, -0.2), Vector2::zeros());
@@ -348,8 +348,7 @@ where
             });
         }
         // Every check passed: commit the state.
-        self.integral
-            .zip_apply(&out.integrand, |i, r| *i += dt * r);
+        self.integral.zip_apply(&out.integrand, |i, r| *i += dt * r);
         if self.mode == Mode::Idle {
             self.e2_initial.copy_from(&out.e2);
         }

@@ -64,3 +64,31 @@ pub fn desired(t: f64) -> (Vector2<f64>, Vector2<f64>) {
     let c = t.cos();
     (amp * (s * g), amp * (c * g + s * gd))
 }
+
+/// The second derivative of [`desired`]: `a (-sin(t) g + 2 cos(t) g' + sin(t) g'')` with
+/// `g = 1 - exp(-0.3 t^3)`, `g' = 0.9 t^2 exp(-0.3 t^3)`, `g'' = (1.8 t - 0.81 t^4) exp(-0.3 t^3)`.
+pub fn desired_acc(t: f64) -> Vector2<f64> {
+    let amp = Vector2::new(0.7, 1.2);
+    let e = (-0.3 * t.powi(3)).exp();
+    let g = 1.0 - e;
+    let gd = 0.9 * t * t * e;
+    let gdd = (1.8 * t - 0.81 * t.powi(4)) * e;
+    let s = t.sin();
+    let c = t.cos();
+    amp * (-s * g + 2.0 * c * gd + s * gdd)
+}
+
+/// The plant's viscous friction `F(q') = diag(FD) q'`.
+pub fn friction(qd: &Vector2<f64>) -> Vector2<f64> {
+    Vector2::new(FD[0] * qd[0], FD[1] * qd[1])
+}
+
+/// The model's bias torque `n(q, q') = Vm(q, q') q' + F(q')` (the arm has no gravity).
+pub fn bias(q: &Vector2<f64>, qd: &Vector2<f64>) -> Vector2<f64> {
+    coriolis(q, qd) * qd + friction(qd)
+}
+
+/// The model's inverse dynamics `M(q) q'' + Vm(q, q') q' + F(q')` (no disturbance).
+pub fn inverse_dynamics(q: &Vector2<f64>, qd: &Vector2<f64>, qdd: &Vector2<f64>) -> Vector2<f64> {
+    mass(q) * qdd + bias(q, qd)
+}
