@@ -14,6 +14,7 @@
 
 pub mod any_plant;
 pub mod cli;
+pub mod controllers;
 pub mod disturbance;
 pub mod external;
 pub mod integrator;

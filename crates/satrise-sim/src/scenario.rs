@@ -7,10 +7,14 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use nalgebra::{DVector, Dyn};
-use satrise_core::{DSatRise, GainError, Gains, Law};
+use satrise_core::{
+    AntiWindup, ComputedTorque, DSatRise, GainError, Gains, Law, PdFeedforward, PdGains, Rise, RiseGains,
+    SaturatedPd,
+};
 use serde::Deserialize;
 
 use crate::any_plant::{AnyPlant, ScaledModel};
+use crate::controllers::AnyController;
 use crate::disturbance::{DisturbanceTerm, JointDisturbance};
 use crate::measurement::{Sensor, SensorConfig, SensorError, VelocitySource};
 use crate::metrics::MetricsOptions;
@@ -191,25 +195,159 @@ pub enum PerJoint {
     Each(Vec<f64>),
 }
 
-/// The saturated RISE controller.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+/// A controller, chosen by `kind` (default `satrise`). Each kind reads its own keys; a key
+/// another kind uses is an error naming it.
+#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSpec {
-    /// "derived" (default) or "as_printed".
+    /// "satrise" (default), "rise", "pd_feedforward", "saturated_pd" or "computed_torque".
     #[serde(default)]
-    pub law: LawSpec,
-    /// alpha1.
-    pub alpha1: f64,
-    /// alpha2.
-    pub alpha2: f64,
-    /// alpha3.
-    pub alpha3: f64,
-    /// The torque bound, one number or one per joint.
-    pub gamma1: PerJoint,
-    /// gamma2.
-    pub gamma2: f64,
-    /// beta.
-    pub beta: f64,
+    pub kind: ControllerKind,
+    /// satrise: "derived" (default) or "as_printed".
+    pub law: Option<LawSpec>,
+    /// satrise, rise: alpha1.
+    pub alpha1: Option<f64>,
+    /// satrise, rise: alpha2.
+    pub alpha2: Option<f64>,
+    /// satrise: alpha3.
+    pub alpha3: Option<f64>,
+    /// satrise: the torque bound, one number or one per joint.
+    pub gamma1: Option<PerJoint>,
+    /// satrise: gamma2.
+    pub gamma2: Option<f64>,
+    /// satrise, rise: beta.
+    pub beta: Option<f64>,
+    /// rise: ks.
+    pub ks: Option<f64>,
+    /// rise: conditional integration when clamped (default false).
+    pub anti_windup: Option<bool>,
+    /// pd_feedforward, saturated_pd, computed_torque: proportional gain(s).
+    pub kp: Option<PerJoint>,
+    /// pd_feedforward, saturated_pd, computed_torque: derivative gain(s).
+    pub kd: Option<PerJoint>,
+    /// saturated_pd: level(s) of the proportional tanh.
+    pub s_p: Option<PerJoint>,
+    /// saturated_pd: level(s) of the derivative tanh.
+    pub s_d: Option<PerJoint>,
+    /// Baselines: the output clamp (required except for rise, where it is optional).
+    pub limit: Option<PerJoint>,
+}
+
+/// The controller kinds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerKind {
+    /// Saturated RISE.
+    #[default]
+    Satrise,
+    /// RISE (Xian et al. 2004).
+    Rise,
+    /// PD plus feedforward.
+    PdFeedforward,
+    /// Saturated PD plus gravity.
+    SaturatedPd,
+    /// Computed torque.
+    ComputedTorque,
+}
+
+impl ControllerKind {
+    /// The name used in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Satrise => "satrise",
+            Self::Rise => "rise",
+            Self::PdFeedforward => "pd_feedforward",
+            Self::SaturatedPd => "saturated_pd",
+            Self::ComputedTorque => "computed_torque",
+        }
+    }
+}
+
+impl ControllerSpec {
+    /// Builds the controller for `n` joints.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] naming a missing or unused key, or [`ScenarioError::Gains`].
+    pub fn build(&self, n: usize) -> Result<AnyController, ScenarioError> {
+        use ControllerKind as K;
+        let kind = self.kind;
+        let keys: [(&str, bool, &[K]); 14] = [
+            ("law", self.law.is_some(), &[K::Satrise]),
+            ("alpha1", self.alpha1.is_some(), &[K::Satrise, K::Rise]),
+            ("alpha2", self.alpha2.is_some(), &[K::Satrise, K::Rise]),
+            ("alpha3", self.alpha3.is_some(), &[K::Satrise]),
+            ("gamma1", self.gamma1.is_some(), &[K::Satrise]),
+            ("gamma2", self.gamma2.is_some(), &[K::Satrise]),
+            ("beta", self.beta.is_some(), &[K::Satrise, K::Rise]),
+            ("ks", self.ks.is_some(), &[K::Rise]),
+            ("anti_windup", self.anti_windup.is_some(), &[K::Rise]),
+            ("kp", self.kp.is_some(), &[K::PdFeedforward, K::SaturatedPd, K::ComputedTorque]),
+            ("kd", self.kd.is_some(), &[K::PdFeedforward, K::SaturatedPd, K::ComputedTorque]),
+            ("s_p", self.s_p.is_some(), &[K::SaturatedPd]),
+            ("s_d", self.s_d.is_some(), &[K::SaturatedPd]),
+            ("limit", self.limit.is_some(), &[K::Rise, K::PdFeedforward, K::SaturatedPd, K::ComputedTorque]),
+        ];
+        for (key, present, kinds) in keys {
+            if present && !kinds.contains(&kind) {
+                return Err(invalid(&format!("controller.{key}"), format!("is not used by kind = {}", kind.name())));
+            }
+        }
+        let need = |v: Option<f64>, key: &str| {
+            v.ok_or_else(|| invalid(&format!("controller.{key}"), format!("is required for kind = {}", kind.name())))
+        };
+        let need_vec = |v: &Option<PerJoint>, key: &str| match v {
+            Some(v) => per_joint(&format!("controller.{key}"), v, n),
+            None => Err(invalid(&format!("controller.{key}"), format!("is required for kind = {}", kind.name()))),
+        };
+        let gains_err = ScenarioError::Gains;
+        Ok(match kind {
+            K::Satrise => {
+                let gamma1 = need_vec(&self.gamma1, "gamma1")?;
+                let gains = Gains::<f64, Dyn>::new(
+                    need(self.alpha1, "alpha1")?,
+                    need(self.alpha2, "alpha2")?,
+                    need(self.alpha3, "alpha3")?,
+                    gamma1,
+                    need(self.gamma2, "gamma2")?,
+                    need(self.beta, "beta")?,
+                )
+                .map_err(gains_err)?;
+                let law = match self.law.unwrap_or_default() {
+                    LawSpec::Derived => Law::Derived,
+                    LawSpec::AsPrinted => Law::AsPrinted,
+                };
+                AnyController::SatRise(DSatRise::new(gains, law))
+            }
+            K::Rise => {
+                let gains = RiseGains::new(
+                    need(self.ks, "ks")?,
+                    need(self.alpha1, "alpha1")?,
+                    need(self.alpha2, "alpha2")?,
+                    need(self.beta, "beta")?,
+                )
+                .map_err(gains_err)?;
+                let limit = self.limit.as_ref().map(|l| per_joint("controller.limit", l, n)).transpose()?;
+                let aw = if self.anti_windup.unwrap_or(false) {
+                    AntiWindup::ConditionalIntegration
+                } else {
+                    AntiWindup::None
+                };
+                AnyController::Rise(Rise::new(gains, Dyn(n), limit, aw).map_err(gains_err)?)
+            }
+            K::PdFeedforward | K::SaturatedPd | K::ComputedTorque => {
+                let pd = PdGains::new(need_vec(&self.kp, "kp")?, need_vec(&self.kd, "kd")?).map_err(gains_err)?;
+                let limit = need_vec(&self.limit, "limit")?;
+                match kind {
+                    K::PdFeedforward => AnyController::PdFeedforward(PdFeedforward::new(pd, limit).map_err(gains_err)?),
+                    K::SaturatedPd => AnyController::SaturatedPd(
+                        SaturatedPd::new(pd, need_vec(&self.s_p, "s_p")?, need_vec(&self.s_d, "s_d")?, limit)
+                            .map_err(gains_err)?,
+                    ),
+                    _ => AnyController::ComputedTorque(ComputedTorque::new(pd, limit).map_err(gains_err)?),
+                }
+            }
+        })
+    }
 }
 
 /// The law's name in scenario files.
@@ -418,7 +556,7 @@ pub struct Built {
     /// The controller's model.
     pub model: ScaledModel<AnyPlant>,
     /// The controller.
-    pub controller: DSatRise<f64>,
+    pub controller: AnyController,
     /// The trajectory.
     pub trajectory: JointTrajectory,
     /// The disturbance.
@@ -595,14 +733,7 @@ impl Scenario {
         if !(scale.is_finite() && scale > 0.0) {
             return Err(invalid("model.inertia_scale", "must be finite and > 0"));
         }
-        let c = &self.controller;
-        let gamma1 = per_joint("controller.gamma1", &c.gamma1, n)?;
-        let gains = Gains::<f64, Dyn>::new(c.alpha1, c.alpha2, c.alpha3, gamma1, c.gamma2, c.beta)
-            .map_err(ScenarioError::Gains)?;
-        let law = match c.law {
-            LawSpec::Derived => Law::Derived,
-            LawSpec::AsPrinted => Law::AsPrinted,
-        };
+        let controller = self.controller.build(n)?;
         if self.trajectory.joints.len() != n {
             return Err(invalid(
                 "trajectory.joints",
@@ -751,7 +882,7 @@ impl Scenario {
                 inertia_scale: scale,
             },
             plant,
-            controller: DSatRise::new(gains, law),
+            controller,
             trajectory: JointTrajectory::new(joints),
             disturbance: dist,
             sensor,

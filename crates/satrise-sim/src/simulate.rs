@@ -2,7 +2,9 @@
 //! trajectory, a disturbance and a sensor, run in sampled or continuous mode.
 
 use nalgebra::{DMatrix, DVector, Dyn};
-use satrise_core::{DSatRise, Sample, State};
+use satrise_core::{Sample, State};
+
+use crate::controllers::{AnyController, ControlInput, Needs};
 
 use crate::disturbance::{Disturbance, DisturbanceSample};
 use crate::integrator::Rk4;
@@ -104,6 +106,9 @@ struct Point<Wp, Wm> {
     q_meas: DVector<f64>,
     qdot_meas: DVector<f64>,
     commanded: DVector<f64>,
+    bias: DVector<f64>,
+    gravity: DVector<f64>,
+    feedforward: DVector<f64>,
     e1: DVector<f64>,
     tau: DVector<f64>,
     net: DVector<f64>,
@@ -127,6 +132,9 @@ impl<Wp, Wm> Point<Wp, Wm> {
             q_meas: v(),
             qdot_meas: v(),
             commanded: v(),
+            bias: v(),
+            gravity: v(),
+            feedforward: v(),
             e1: v(),
             tau: v(),
             net: v(),
@@ -174,7 +182,7 @@ fn clamp_torque(tau: &mut DVector<f64>, limit: Option<&DVector<f64>>) {
 impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
     fn validate(
         &self,
-        controller: &DSatRise<f64>,
+        controller: &AnyController,
         sensor: Option<&Sensor>,
         options: &SimOptions,
     ) -> Result<(), SimError> {
@@ -216,6 +224,12 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
                 "period/step must be finite, > 0 and <= duration, and substeps >= 1".into(),
             ));
         }
+        if matches!(options.mode, ControlMode::Continuous { .. }) && controller.satrise().is_none() {
+            return Err(SimError::Invalid(format!(
+                "continuous mode integrates the saturated RISE state; use the sampled mode for {}",
+                controller.name()
+            )));
+        }
         if matches!(options.mode, ControlMode::Continuous { .. }) && sensor.is_some() {
             return Err(SimError::Invalid(
                 "measurement effects need the sampled mode (continuous mode uses the true state)"
@@ -225,13 +239,14 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
         Ok(())
     }
 
-    /// Evaluates the controller at point `p` (state `p.q`, `p.qdot` at time `t`, measured
-    /// through `sensor` if given) and writes the model terms and the reference into `p`.
+    /// Measures point `p` (state `p.q`, `p.qdot` at time `t`, through `sensor` if given) and
+    /// writes the reference and the model terms the controller needs into `p`.
     fn model_terms(
         &self,
         p: &mut Point<P::Workspace, Mo::Workspace>,
         t: f64,
         sensor: Option<&mut Sensor>,
+        needs: Needs,
     ) {
         self.trajectory.eval(t, &mut p.reference);
         if let Some(s) = sensor {
@@ -240,9 +255,26 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
             p.q_meas.copy_from(&p.q);
             p.qdot_meas.copy_from(&p.qdot);
         }
-        self.model.mass_matrix(&mut p.model_ws, &p.q_meas, &mut p.m);
-        self.model
-            .mass_matrix_dot(&mut p.model_ws, &p.q_meas, &p.qdot_meas, &mut p.m_dot);
+        if needs.inertia {
+            self.model.mass_matrix(&mut p.model_ws, &p.q_meas, &mut p.m);
+            self.model.mass_matrix_dot(&mut p.model_ws, &p.q_meas, &p.qdot_meas, &mut p.m_dot);
+        }
+        if needs.bias {
+            p.net.fill(0.0);
+            self.model.inverse_dynamics(&mut p.model_ws, &p.q_meas, &p.qdot_meas, &p.net, &mut p.bias);
+        }
+        if needs.gravity {
+            self.model.gravity(&mut p.model_ws, &p.q_meas, &mut p.gravity);
+        }
+        if needs.feedforward {
+            self.model.inverse_dynamics(
+                &mut p.model_ws,
+                &p.reference.q,
+                &p.reference.qd,
+                &p.reference.qdd,
+                &mut p.feedforward,
+            );
+        }
     }
 
     /// Plant acceleration at point `p` under the applied torque `p.tau` and `d(t)`.
@@ -269,7 +301,7 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
     #[allow(clippy::too_many_arguments)]
     fn rhs(
         &self,
-        controller: &mut DSatRise<f64>,
+        controller: &mut AnyController,
         p: &mut Point<P::Workspace, Mo::Workspace>,
         continuous: bool,
         limit: Option<&DVector<f64>>,
@@ -286,8 +318,8 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
         if !finite(&p.qdot) {
             return Err(SimError::Diverged { t, signal: "q'" });
         }
-        if continuous {
-            self.model_terms(p, t, None);
+        if let (true, Some(controller)) = (continuous, controller.satrise_mut()) {
+            self.model_terms(p, t, None, Needs { inertia: true, ..Needs::default() });
             p.state.w.copy_from(&x.rows(2 * n, n));
             p.state.s.copy_from(&x.rows(3 * n, n));
             let sample = Sample {
@@ -326,7 +358,7 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
     #[allow(clippy::too_many_lines)]
     pub fn run(
         &self,
-        controller: &mut DSatRise<f64>,
+        controller: &mut AnyController,
         mut sensor: Option<&mut Sensor>,
         options: &SimOptions,
         progress: &mut dyn FnMut(f64),
@@ -351,18 +383,29 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
         let limit = options.actuator_limit.as_ref();
         let mut p = Point::new(n, self.plant.workspace(), self.model.workspace());
         let mut stage = Point::new(n, self.plant.workspace(), self.model.workspace());
-        let limits = controller.gains().gamma1().clone();
+        let needs = controller.needs();
+        let limits = controller
+            .bound()
+            .cloned()
+            .or_else(|| options.actuator_limit.clone())
+            .unwrap_or_else(|| DVector::from_element(n, f64::INFINITY));
         let mut log = Log::new(n, samples / options.decimation + 1);
         let mut metrics = Metrics::new(limits, options.metrics.clone(), options.duration);
-        let mut monitor = options
-            .monitor
-            .then(|| LyapunovMonitor::new(self.plant, controller.gains()));
+        let mut monitor = match (options.monitor, controller.satrise()) {
+            (true, Some(c)) => Some(LyapunovMonitor::new(self.plant, c.gains())),
+            _ => None,
+        };
         let dim = if continuous { 4 * n } else { 2 * n };
         let mut x = DVector::zeros(dim);
         x.rows_mut(0, n).copy_from(&options.q0);
         x.rows_mut(n, n).copy_from(&options.qdot0);
         let mut rk4 = Rk4::new(dim);
         let mut held = DVector::zeros(n);
+        let mut held_cmd = DVector::zeros(n);
+        let mut out = DVector::zeros(n);
+        let mut cmd = DVector::zeros(n);
+        let zero_state = State::<f64, Dyn> { w: DVector::zeros(n), s: DVector::zeros(n) };
+        let zero = DVector::zeros(n);
         let progress_every = (samples / 100).max(1);
         #[allow(clippy::cast_precision_loss)]
         let h = dt / substeps as f64;
@@ -378,38 +421,56 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
             if !finite(&p.qdot) {
                 return Err(SimError::Diverged { t, signal: "q'" });
             }
-            self.model_terms(&mut p, t, sensor.as_deref_mut());
-            let sample = Sample {
-                q: &p.q_meas,
-                q_dot: &p.qdot_meas,
-                qd: &p.reference.q,
-                qd_dot: &p.reference.qd,
-                m: &p.m,
-                m_dot: &p.m_dot,
-            };
-            if continuous {
+            let step_needs = if continuous { Needs { inertia: true, ..Needs::default() } } else { needs };
+            self.model_terms(&mut p, t, sensor.as_deref_mut(), step_needs);
+            if let (true, Some(sat)) = (continuous, controller.satrise_mut()) {
+                let sample = Sample {
+                    q: &p.q_meas,
+                    q_dot: &p.qdot_meas,
+                    qd: &p.reference.q,
+                    qd_dot: &p.reference.qd,
+                    m: &p.m,
+                    m_dot: &p.m_dot,
+                };
                 p.state.w.copy_from(&x.rows(2 * n, n));
                 p.state.s.copy_from(&x.rows(3 * n, n));
-                controller
-                    .set_state(&p.state)
-                    .map_err(|source| SimError::Controller { t, source })?;
-                let sig = controller
+                sat.set_state(&p.state).map_err(|source| SimError::Controller { t, source })?;
+                let sig = sat
                     .derivative(&p.state, &sample, &mut p.deriv)
                     .map_err(|source| SimError::Controller { t, source })?;
                 p.commanded.copy_from(&sig.u);
+                p.tau.copy_from(&sig.u);
             } else {
-                let sig = controller
-                    .update(&sample, dt)
+                let input = ControlInput {
+                    q: &p.q_meas,
+                    q_dot: &p.qdot_meas,
+                    qd: &p.reference.q,
+                    qd_dot: &p.reference.qd,
+                    qd_ddot: &p.reference.qdd,
+                    m: &p.m,
+                    m_dot: &p.m_dot,
+                    bias: &p.bias,
+                    gravity: &p.gravity,
+                    feedforward: &p.feedforward,
+                };
+                controller
+                    .update(&input, dt, &mut cmd, &mut out)
                     .map_err(|source| SimError::Controller { t, source })?;
                 if delay {
-                    p.commanded.copy_from(&held);
-                    held.copy_from(&sig.u);
+                    p.commanded.copy_from(&held_cmd);
+                    p.tau.copy_from(&held);
+                    held_cmd.copy_from(&cmd);
+                    held.copy_from(&out);
                 } else {
-                    p.commanded.copy_from(&sig.u);
+                    p.commanded.copy_from(&cmd);
+                    p.tau.copy_from(&out);
                 }
             }
-            p.tau.copy_from(&p.commanded);
             clamp_torque(&mut p.tau, limit);
+            let (e2, state) = match controller.satrise() {
+                Some(c) => (&c.signals().e2, c.state()),
+                None => (&zero, &zero_state),
+            };
             if let Some(mon) = monitor.as_mut() {
                 self.acceleration(&mut p, t)?;
                 let truth = Truth {
@@ -417,7 +478,7 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
                     trajectory: self.trajectory,
                     disturbance: self.disturbance,
                 };
-                mon.observe(&truth, t, &p.q, &p.qdot, &p.qddot, controller.state());
+                mon.observe(&truth, t, &p.q, &p.qdot, &p.qddot, state);
             }
             p.e1.copy_from(&p.reference.q);
             p.e1 -= &p.q;
@@ -430,10 +491,10 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
                     qd: &p.reference.q,
                     qd_dot: &p.reference.qd,
                     e1: &p.e1,
-                    e2: &controller.signals().e2,
+                    e2,
                     u: &p.tau,
                     u_commanded: &p.commanded,
-                    state: controller.state(),
+                    state,
                 });
             }
             if k == samples {

@@ -96,7 +96,7 @@ fn monitor_reports_a_too_small_beta_as_violating_26() {
         "P >= 0 with (26) satisfied, min P = {:?}",
         good.p_min
     );
-    s.controller.beta = 0.5;
+    s.controller.beta = Some(0.5);
     let bad = run(&s).monitor.unwrap();
     let c = bad.conditions.unwrap();
     assert!(!c.get(Condition::Beta).unwrap().holds());
