@@ -13,6 +13,7 @@
 //! * [`linalg`]: an in-place Cholesky solve used by the plants' forward dynamics.
 
 pub mod any_plant;
+pub mod bounds;
 pub mod cli;
 pub mod controllers;
 pub mod disturbance;
@@ -26,6 +27,7 @@ pub mod monitor;
 pub mod plant;
 pub mod plants;
 pub mod plot;
+pub mod rapier_plant;
 pub mod robot;
 pub mod scenario;
 pub mod simulate;

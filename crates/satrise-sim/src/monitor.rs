@@ -16,9 +16,10 @@ use nalgebra::{DMatrix, DVector, Dyn};
 use satrise_core::math::{ln_cosh, sech2_from_tanh, sgn};
 use satrise_core::{Bounds, ConditionReport, Gains, State, check_conditions};
 
-use crate::disturbance::{Disturbance, DisturbanceSample};
+use crate::bounds::NdEvaluator;
+use crate::disturbance::Disturbance;
 use crate::plant::Plant;
-use crate::trajectory::{Trajectory, TrajectorySample};
+use crate::trajectory::Trajectory;
 
 /// The truth the monitor evaluates against.
 pub struct Truth<'a, P: Plant> {
@@ -29,9 +30,6 @@ pub struct Truth<'a, P: Plant> {
     /// The disturbance.
     pub disturbance: &'a dyn Disturbance,
 }
-
-/// Finite-difference step (s) for `Sd'` and `Sd''`.
-const FD_STEP: f64 = 1e-4;
 
 /// What the monitor found.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,19 +84,15 @@ impl MonitorReport {
 }
 
 /// Accumulates the monitor along a run (allocates per sample only to append to its series).
-pub struct LyapunovMonitor {
+pub struct LyapunovMonitor<W> {
     gains: Gains<f64, Dyn>,
     e1: DVector<f64>,
     e1d: DVector<f64>,
     e2: DVector<f64>,
     r: DVector<f64>,
     mr: DVector<f64>,
-    nd: DVector<f64>,
-    nd_dot: DVector<f64>,
-    sd: [DVector<f64>; 3],
+    nd: NdEvaluator<W>,
     m: DMatrix<f64>,
-    reference: TrajectorySample,
-    dist: DisturbanceSample,
     last_pdot: Option<f64>,
     p: f64,
     m_lower: f64,
@@ -117,9 +111,9 @@ fn zeta_for(gains: &Gains<f64, Dyn>) -> f64 {
     }
 }
 
-impl LyapunovMonitor {
+impl<W> LyapunovMonitor<W> {
     /// A monitor for a plant with the controller's gains; default tolerance `1e-4`.
-    pub fn new<P: Plant>(plant: &P, gains: &Gains<f64, Dyn>) -> Self {
+    pub fn new<P: Plant<Workspace = W>>(plant: &P, gains: &Gains<f64, Dyn>) -> Self {
         let n = plant.dof();
         let v = || DVector::zeros(n);
         Self {
@@ -129,12 +123,8 @@ impl LyapunovMonitor {
             e2: v(),
             r: v(),
             mr: v(),
-            nd: v(),
-            nd_dot: v(),
-            sd: [v(), v(), v()],
+            nd: NdEvaluator::new(n, plant.workspace()),
             m: DMatrix::zeros(n, n),
-            reference: TrajectorySample::new(n),
-            dist: DisturbanceSample::new(n),
             last_pdot: None,
             p: 0.0,
             m_lower: f64::INFINITY,
@@ -162,31 +152,10 @@ impl LyapunovMonitor {
         }
     }
 
-    /// Sd at t - h, t, t + h into self.sd; the trajectory sample at t stays in self.reference.
-    fn desired_inverse_dynamics<P: Plant>(
-        &mut self,
-        truth: &Truth<'_, P>,
-        ws: &mut P::Workspace,
-        t: f64,
-    ) {
-        for (k, dt) in [(0usize, -FD_STEP), (2, FD_STEP), (1, 0.0)] {
-            truth.trajectory.eval(t + dt, &mut self.reference);
-            if let Some(out) = self.sd.get_mut(k) {
-                truth.plant.inverse_dynamics(
-                    ws,
-                    &self.reference.q,
-                    &self.reference.qd,
-                    &self.reference.qdd,
-                    out,
-                );
-            }
-        }
-    }
-
     /// Adds the sample at `t` with the true state, the true acceleration and the
     /// controller's state.
     #[allow(clippy::too_many_arguments, clippy::similar_names)]
-    pub fn observe<P: Plant>(
+    pub fn observe<P: Plant<Workspace = W>>(
         &mut self,
         truth: &Truth<'_, P>,
         t: f64,
@@ -195,25 +164,10 @@ impl LyapunovMonitor {
         qddot: &DVector<f64>,
         state: &State<f64, Dyn>,
     ) {
-        let mut ws = truth.plant.workspace();
-        self.desired_inverse_dynamics(truth, &mut ws, t);
-        truth.disturbance.eval(t, &mut self.dist);
-        let [sd_minus, sd_0, sd_plus] = &self.sd;
-        let h = FD_STEP;
-        for ((((nd, ndd), (a, b)), c), (d1, d2)) in self
-            .nd
-            .iter_mut()
-            .zip(self.nd_dot.iter_mut())
-            .zip(sd_minus.iter().zip(sd_0.iter()))
-            .zip(sd_plus.iter())
-            .zip(self.dist.dd.iter().zip(self.dist.ddd.iter()))
-        {
-            *nd = (c - a) / (2.0 * h) + d1;
-            *ndd = (c - 2.0 * b + a) / (h * h) + d2;
-        }
+        self.nd.eval(truth.plant, truth.trajectory, truth.disturbance, t);
         let g = &self.gains;
         let (a1, a2, a3, g2, beta) = (g.alpha1(), g.alpha2(), g.alpha3(), g.gamma2(), g.beta());
-        let r = &self.reference;
+        let r = self.nd.reference();
         let mut sum_lc = 0.0;
         let mut s_sq = 0.0;
         let mut pdot = 0.0;
@@ -231,7 +185,7 @@ impl LyapunovMonitor {
             let ri = e2d + a2 * e2.tanh() + a3 * e2;
             sum_lc += ln_cosh(e1) + ln_cosh(e2) + 0.5 * e2 * e2;
             s_sq += s * s;
-            pdot -= ri * (at(&self.nd) - beta * gi * sgn(e2));
+            pdot -= ri * (at(&self.nd.nd) - beta * gi * sgn(e2));
             if let (Some(x), Some(y), Some(z)) =
                 (self.e1.get_mut(i), self.e2.get_mut(i), self.r.get_mut(i))
             {
@@ -243,7 +197,7 @@ impl LyapunovMonitor {
                 *x = e1d;
             }
         }
-        truth.plant.mass_matrix(&mut ws, q, &mut self.m);
+        truth.plant.mass_matrix(self.nd.workspace_mut(), q, &mut self.m);
         self.mr.gemv(1.0, &self.m, &self.r, 0.0);
         let rmr = self.r.dot(&self.mr);
         let min_eig = self.m.clone().symmetric_eigenvalues().min();
@@ -257,7 +211,7 @@ impl LyapunovMonitor {
                     .zip(g.gamma1().iter())
                     .map(|(e, gi)| beta * gi * e.abs())
                     .sum::<f64>()
-                    - self.e2.dot(&self.nd);
+                    - self.e2.dot(&self.nd.nd);
             }
             Some(prev) => {
                 let dt = t - self.report.t.last().copied().unwrap_or(t);
@@ -289,8 +243,8 @@ impl LyapunovMonitor {
         rep.t.push(t);
         rep.v_l.push(v);
         rep.p.push(self.p);
-        rep.nd_norm.push(self.nd.norm());
-        rep.nd_dot_norm.push(self.nd_dot.norm());
+        rep.nd_norm.push(self.nd.nd.norm());
+        rep.nd_dot_norm.push(self.nd.nd_dot.norm());
     }
 
     /// The report, with (23)-(26) checked against the bounds measured along the run.

@@ -1,0 +1,174 @@
+//! Estimating the bounds the gain conditions need, by sampling the plant's model:
+//! `m_lower` (2) over a region of joint space, and zeta_Nd1, zeta_Nd2 (22) along a desired
+//! trajectory and disturbance. Fed to the core's gain designer, they take a user from
+//! "torque limits + robot + trajectory" to gains whose sufficient conditions hold (for the
+//! sampled bounds: sampling can miss a worse point, so a safety factor is applied).
+
+use nalgebra::{DMatrix, DVector};
+use satrise_core::{Bounds, Design, DesignSpec, GainError, design_gains};
+
+use crate::disturbance::{Disturbance, DisturbanceSample};
+use crate::measurement::NoiseRng;
+use crate::plant::Plant;
+use crate::trajectory::{Trajectory, TrajectorySample};
+
+/// Finite-difference step (s) for `Sd'` and `Sd''` in [`NdEvaluator`].
+pub const ND_STEP: f64 = 1e-4;
+
+/// Evaluates `Nd = d/dt (Sd + d)` and `Nd'` at a time, where
+/// `Sd = M(qd) qd'' + Vm(qd, qd') qd' + G(qd) + F(qd')` is the plant's inverse dynamics along
+/// the desired trajectory: `Sd'`, `Sd''` by central differences of step [`ND_STEP`], `d'`,
+/// `d''` analytic. Buffers are allocated once.
+pub struct NdEvaluator<W> {
+    ws: W,
+    reference: TrajectorySample,
+    dist: DisturbanceSample,
+    sd: [DVector<f64>; 3],
+    /// `Nd` at the last evaluation.
+    pub nd: DVector<f64>,
+    /// `Nd'` at the last evaluation.
+    pub nd_dot: DVector<f64>,
+}
+
+impl<W> NdEvaluator<W> {
+    /// Buffers for a plant with `n` joints and its workspace.
+    pub fn new(n: usize, ws: W) -> Self {
+        let v = || DVector::zeros(n);
+        Self {
+            ws,
+            reference: TrajectorySample::new(n),
+            dist: DisturbanceSample::new(n),
+            sd: [v(), v(), v()],
+            nd: v(),
+            nd_dot: v(),
+        }
+    }
+
+    /// Evaluates `Nd(t)` and `Nd'(t)` into [`NdEvaluator::nd`] and [`NdEvaluator::nd_dot`].
+    pub fn eval<P: Plant<Workspace = W>>(
+        &mut self,
+        plant: &P,
+        trajectory: &dyn Trajectory,
+        disturbance: &dyn Disturbance,
+        t: f64,
+    ) {
+        // t - h, t + h, then t last, so that `reference()` is the sample at t.
+        let [minus, mid, plus] = &mut self.sd;
+        for (sd, dt) in [(minus, -ND_STEP), (plus, ND_STEP), (mid, 0.0)] {
+            trajectory.eval(t + dt, &mut self.reference);
+            plant.inverse_dynamics(&mut self.ws, &self.reference.q, &self.reference.qd, &self.reference.qdd, sd);
+        }
+        disturbance.eval(t, &mut self.dist);
+        let [minus, mid, plus] = &self.sd;
+        let h = ND_STEP;
+        for (((((nd, ndd), a), b), c), (d1, d2)) in self
+            .nd
+            .iter_mut()
+            .zip(self.nd_dot.iter_mut())
+            .zip(minus.iter())
+            .zip(mid.iter())
+            .zip(plus.iter())
+            .zip(self.dist.dd.iter().zip(self.dist.ddd.iter()))
+        {
+            *nd = (c - a) / (2.0 * h) + d1;
+            *ndd = (c - 2.0 * b + a) / (h * h) + d2;
+        }
+    }
+
+    /// The plant workspace (for other evaluations between calls).
+    pub fn workspace_mut(&mut self) -> &mut W {
+        &mut self.ws
+    }
+
+    /// The desired trajectory sample at the last evaluated time.
+    pub fn reference(&self) -> &TrajectorySample {
+        &self.reference
+    }
+}
+
+/// The smallest eigenvalue of `M(q)` over `samples` uniformly random points of the box
+/// `lower <= q <= upper` plus its centre (seeded, reproducible). Returns `None` when sizes
+/// mismatch, the box is empty or not finite, or `M` is not finite somewhere.
+pub fn estimate_m_lower<P: Plant>(
+    plant: &P,
+    lower: &DVector<f64>,
+    upper: &DVector<f64>,
+    samples: usize,
+    seed: u64,
+) -> Option<f64> {
+    let n = plant.dof();
+    if lower.len() != n || upper.len() != n {
+        return None;
+    }
+    if lower.iter().zip(upper.iter()).any(|(l, u)| !(l.is_finite() && u.is_finite() && l <= u)) {
+        return None;
+    }
+    let mut ws = plant.workspace();
+    let mut rng = NoiseRng::new(seed);
+    let mut q = (lower + upper) * 0.5;
+    let mut m = DMatrix::zeros(n, n);
+    let mut min = f64::INFINITY;
+    for k in 0..=samples {
+        if k > 0 {
+            for ((qi, l), u) in q.iter_mut().zip(lower.iter()).zip(upper.iter()) {
+                *qi = l + (u - l) * rng.uniform_open0();
+            }
+        }
+        plant.mass_matrix(&mut ws, &q, &mut m);
+        if m.iter().any(|x| !x.is_finite()) {
+            return None;
+        }
+        min = min.min(m.clone().symmetric_eigenvalues().min());
+    }
+    Some(min)
+}
+
+/// Max `||Nd||` and `||Nd'||` over `t = 0, dt, ..., t_end` (zeta_Nd1, zeta_Nd2 of (22)).
+pub fn estimate_nd_bounds<P: Plant>(
+    plant: &P,
+    trajectory: &dyn Trajectory,
+    disturbance: &dyn Disturbance,
+    t_end: f64,
+    dt: f64,
+) -> (f64, f64) {
+    let mut ev = NdEvaluator::new(plant.dof(), plant.workspace());
+    let (mut z1, mut z2) = (0.0_f64, 0.0_f64);
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let steps = if dt > 0.0 && t_end.is_finite() { (t_end / dt).ceil().max(0.0) as usize } else { 0 };
+    for k in 0..=steps {
+        #[allow(clippy::cast_precision_loss)]
+        let t = (k as f64 * dt).min(t_end);
+        ev.eval(plant, trajectory, disturbance, t);
+        z1 = z1.max(ev.nd.norm());
+        z2 = z2.max(ev.nd_dot.norm());
+    }
+    (z1, z2)
+}
+
+/// Estimates the bounds (`m_lower` over `[lower, upper]`, zeta_Nd1/2 along the trajectory
+/// over `[0, t_end]`), multiplies the zeta_Nd by `safety >= 1` and divides `m_lower` by it,
+/// then designs gains for the torque limits `gamma1` with `spec` (its `bounds` are replaced).
+///
+/// # Errors
+/// [`GainError`] from the designer, or [`GainError::NonFinite`] for `m_lower` when the
+/// region is invalid or `M` is not finite there.
+#[allow(clippy::too_many_arguments)]
+pub fn design_for_plant<P: Plant>(
+    plant: &P,
+    trajectory: &dyn Trajectory,
+    disturbance: &dyn Disturbance,
+    t_end: f64,
+    lower: &DVector<f64>,
+    upper: &DVector<f64>,
+    gamma1: DVector<f64>,
+    safety: f64,
+    spec: &DesignSpec<f64>,
+) -> Result<(Bounds<f64>, Design<f64, nalgebra::Dyn>), GainError> {
+    let m_lower = estimate_m_lower(plant, lower, upper, 2000, 1)
+        .ok_or(GainError::NonFinite { param: satrise_core::Param::MLower })?;
+    let (z1, z2) = estimate_nd_bounds(plant, trajectory, disturbance, t_end, 1e-3);
+    let s = if safety.is_finite() && safety >= 1.0 { safety } else { 1.0 };
+    let bounds = Bounds { m_lower: m_lower / s, zeta_nd1: z1 * s, zeta_nd2: z2 * s };
+    let design = design_gains(gamma1, &DesignSpec { bounds, ..*spec })?;
+    Ok((bounds, design))
+}
