@@ -239,8 +239,14 @@ pub fn summary(name: &str, r: &SimResult) -> String {
         let _ = writeln!(
             s,
             "{:<40} {:>14}",
-            "  V_L non-increasing",
+            "  V_L non-increasing (off the clamp)",
             yes_no(mon.v_non_increasing)
+        );
+        let _ = writeln!(
+            s,
+            "{:<40} {:>14}",
+            "  samples at the clamp (|w_i| = 1)",
+            format!("{} ({} V_L rises)", mon.clamped_samples, mon.v_increases_clamped)
         );
         if let Some(t) = mon.first_v_increase {
             let _ = writeln!(

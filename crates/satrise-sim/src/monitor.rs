@@ -54,8 +54,14 @@ pub struct MonitorReport {
     pub p_nonnegative: bool,
     /// Largest one-step increase of `V_L` and when (the step's start time).
     pub v_increase_max: (f64, f64),
-    /// Number of steps where `V_L` increased beyond the tolerance.
+    /// Number of steps where `V_L` increased beyond the tolerance, not counting steps with
+    /// the controller state at its clamp (`|w_i| = 1` at either end): there `u' = gamma1 h`
+    /// no longer holds and the proof's derivative of `V_L` does not apply.
     pub v_increases: usize,
+    /// Steps where `V_L` increased beyond the tolerance while the clamp was active.
+    pub v_increases_clamped: usize,
+    /// Samples with the state at its clamp.
+    pub clamped_samples: usize,
     /// First time `V_L` increased beyond the tolerance, if ever.
     pub first_v_increase: Option<f64>,
     /// Whether `V_L` was non-increasing within the tolerance.
@@ -94,6 +100,7 @@ pub struct LyapunovMonitor<W> {
     nd: NdEvaluator<W>,
     m: DMatrix<f64>,
     last_pdot: Option<f64>,
+    last_clamped: bool,
     p: f64,
     m_lower: f64,
     report: MonitorReport,
@@ -126,6 +133,7 @@ impl<W> LyapunovMonitor<W> {
             nd: NdEvaluator::new(n, plant.workspace()),
             m: DMatrix::zeros(n, n),
             last_pdot: None,
+            last_clamped: false,
             p: 0.0,
             m_lower: f64::INFINITY,
             report: MonitorReport {
@@ -139,6 +147,8 @@ impl<W> LyapunovMonitor<W> {
                 p_nonnegative: true,
                 v_increase_max: (f64::NEG_INFINITY, 0.0),
                 v_increases: 0,
+                v_increases_clamped: 0,
+                clamped_samples: 0,
                 first_v_increase: None,
                 v_non_increasing: true,
                 measured_bounds: Bounds {
@@ -220,6 +230,7 @@ impl<W> LyapunovMonitor<W> {
         }
         self.last_pdot = Some(pdot);
         let v = sum_lc + 0.5 * rmr + 0.5 * s_sq + self.p;
+        let clamped = state.w.iter().any(|w| w.abs() >= 1.0);
         let rep = &mut self.report;
         let scale = rep.v_l.first().copied().unwrap_or(v).abs().max(1e-12);
         let tol = rep.tolerance * scale;
@@ -229,11 +240,19 @@ impl<W> LyapunovMonitor<W> {
                 rep.v_increase_max = (inc, tp);
             }
             if inc > tol {
-                rep.v_increases += 1;
-                rep.first_v_increase.get_or_insert(tp);
-                rep.v_non_increasing = false;
+                if clamped || self.last_clamped {
+                    rep.v_increases_clamped += 1;
+                } else {
+                    rep.v_increases += 1;
+                    rep.first_v_increase.get_or_insert(tp);
+                    rep.v_non_increasing = false;
+                }
             }
         }
+        if clamped {
+            rep.clamped_samples += 1;
+        }
+        self.last_clamped = clamped;
         if self.p < rep.p_min.0 {
             rep.p_min = (self.p, t);
         }
