@@ -137,74 +137,72 @@ impl Plant for AnyPlant {
     }
 }
 
-/// A controller model whose inertia is the inner plant's times `inertia_scale` (used only
-/// for `M` and `Mdot`, the terms the controller needs): a simple, common model mismatch.
+/// A controller model whose masses and inertias are the inner plant's times `inertia_scale`
+/// (a simple, common model mismatch): `M`, `Mdot`, `Vm q'` and `G` scale by the factor (all
+/// are linear in the inertial parameters), friction `F` does not.
 #[derive(Debug, Clone)]
 pub struct ScaledModel<P> {
     /// The model plant.
     pub inner: P,
-    /// Factor on `M` and `Mdot` (1: exact).
+    /// Factor on the inertial parameters (1: exact).
     pub inertia_scale: f64,
 }
 
 impl<P: Plant> Plant for ScaledModel<P> {
-    type Workspace = P::Workspace;
+    type Workspace = (P::Workspace, DVector<f64>, DVector<f64>);
     fn dof(&self) -> usize {
         self.inner.dof()
     }
-    fn workspace(&self) -> P::Workspace {
-        self.inner.workspace()
+    fn workspace(&self) -> Self::Workspace {
+        (self.inner.workspace(), DVector::zeros(self.inner.dof()), DVector::zeros(self.inner.dof()))
     }
-    fn mass_matrix(&self, ws: &mut P::Workspace, q: &DVector<f64>, out: &mut DMatrix<f64>) {
-        self.inner.mass_matrix(ws, q, out);
+    fn mass_matrix(&self, ws: &mut Self::Workspace, q: &DVector<f64>, out: &mut DMatrix<f64>) {
+        self.inner.mass_matrix(&mut ws.0, q, out);
         *out *= self.inertia_scale;
     }
-    fn mass_matrix_dot(
-        &self,
-        ws: &mut P::Workspace,
-        q: &DVector<f64>,
-        qdot: &DVector<f64>,
-        out: &mut DMatrix<f64>,
-    ) {
-        self.inner.mass_matrix_dot(ws, q, qdot, out);
+    fn mass_matrix_dot(&self, ws: &mut Self::Workspace, q: &DVector<f64>, qdot: &DVector<f64>, out: &mut DMatrix<f64>) {
+        self.inner.mass_matrix_dot(&mut ws.0, q, qdot, out);
         *out *= self.inertia_scale;
     }
-    fn coriolis_product(
-        &self,
-        ws: &mut P::Workspace,
-        q: &DVector<f64>,
-        qdot: &DVector<f64>,
-        out: &mut DVector<f64>,
-    ) {
-        self.inner.coriolis_product(ws, q, qdot, out);
+    fn coriolis_product(&self, ws: &mut Self::Workspace, q: &DVector<f64>, qdot: &DVector<f64>, out: &mut DVector<f64>) {
+        self.inner.coriolis_product(&mut ws.0, q, qdot, out);
+        *out *= self.inertia_scale;
     }
-    fn gravity(&self, ws: &mut P::Workspace, q: &DVector<f64>, out: &mut DVector<f64>) {
-        self.inner.gravity(ws, q, out);
+    fn gravity(&self, ws: &mut Self::Workspace, q: &DVector<f64>, out: &mut DVector<f64>) {
+        self.inner.gravity(&mut ws.0, q, out);
+        *out *= self.inertia_scale;
     }
     fn friction(&self, qdot: &DVector<f64>, out: &mut DVector<f64>) {
         self.inner.friction(qdot, out);
     }
     fn inverse_dynamics(
         &self,
-        ws: &mut P::Workspace,
+        ws: &mut Self::Workspace,
         q: &DVector<f64>,
         qdot: &DVector<f64>,
         qddot: &DVector<f64>,
         out: &mut DVector<f64>,
     ) {
-        self.inner.inverse_dynamics(ws, q, qdot, qddot, out);
+        // s (M q'' + Vm q' + G) + F = s (ID - F) + F.
+        self.inner.inverse_dynamics(&mut ws.0, q, qdot, qddot, out);
+        self.inner.friction(qdot, &mut ws.1);
+        out.zip_apply(&ws.1, |o, f| *o = self.inertia_scale * (*o - f) + f);
     }
     fn forward_dynamics(
         &self,
-        ws: &mut P::Workspace,
+        ws: &mut Self::Workspace,
         q: &DVector<f64>,
         qdot: &DVector<f64>,
         tau: &DVector<f64>,
         out: &mut DVector<f64>,
     ) -> bool {
-        self.inner.forward_dynamics(ws, q, qdot, tau, out)
+        // s (M q'' + Vm q' + G) = tau - F  <=>  the inner plant under (tau - F) / s + F.
+        self.inner.friction(qdot, &mut ws.1);
+        let s = self.inertia_scale;
+        ws.2.zip_zip_apply(tau, &ws.1, |o, t, f| *o = (t - f) / s + f);
+        self.inner.forward_dynamics(&mut ws.0, q, qdot, &ws.2, out)
     }
-    fn energy(&self, ws: &mut P::Workspace, q: &DVector<f64>, qdot: &DVector<f64>) -> f64 {
-        self.inner.energy(ws, q, qdot)
+    fn energy(&self, ws: &mut Self::Workspace, q: &DVector<f64>, qdot: &DVector<f64>) -> f64 {
+        self.inertia_scale * self.inner.energy(&mut ws.0, q, qdot)
     }
 }

@@ -36,6 +36,15 @@ pub enum Command {
         #[arg(long)]
         print_default: bool,
     },
+    /// Run the scenario's controller and its `[[baselines]]` on the same scenario; print a
+    /// table of measured metrics, write `compare.md`, `compare.csv` and `compare.svg`.
+    Compare {
+        /// A scenario TOML file (default: the embedded default scenario).
+        scenario: Option<PathBuf>,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
     /// Check the paper's conditions (23)-(26) for given gains, or design gains.
     Gains(GainsArgs),
 }
@@ -107,6 +116,7 @@ pub fn main_with<I: IntoIterator<Item = String>>(
             }
             run(scenario.as_deref(), &dir, out, err)
         }
+        Command::Compare { scenario, out: dir } => compare_cmd(scenario.as_deref(), &dir, out),
         Command::Gains(a) => gains(&a, out),
     };
     match result {
@@ -144,13 +154,8 @@ fn progress_bar() -> impl FnMut(f64) {
     }
 }
 
-fn run(
-    path: Option<&Path>,
-    dir: &Path,
-    out: &mut dyn Write,
-    err: &mut dyn Write,
-) -> Result<(), String> {
-    let (scenario, base, name) = match path {
+fn load(path: Option<&Path>) -> Result<(Scenario, PathBuf, String), String> {
+    Ok(match path {
         Some(p) => (
             Scenario::from_file(p).map_err(|e| e.to_string())?,
             p.parent().map(Path::to_path_buf).unwrap_or_default(),
@@ -161,7 +166,25 @@ fn run(
             PathBuf::from("."),
             "default (embedded)".to_string(),
         ),
-    };
+    })
+}
+
+fn compare_cmd(path: Option<&Path>, dir: &Path, out: &mut dyn Write) -> Result<(), String> {
+    let (scenario, base, name) = load(path)?;
+    let rows = crate::compare::compare(&scenario, &base).map_err(|e| e.to_string())?;
+    let table = crate::compare::table(&rows);
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let md = dir.join("compare.md");
+    std::fs::write(&md, format!("Scenario: {name}\n\n{table}")).map_err(|e| format!("cannot write {}: {e}", md.display()))?;
+    let svg = dir.join("compare.svg");
+    crate::compare::write_overlay(&rows, &svg).map_err(|e| format!("cannot write {}: {e}", svg.display()))?;
+    let _ = writeln!(out, "scenario: {name}\n\n{table}");
+    let _ = writeln!(out, "wrote {}\nwrote {}", md.display(), svg.display());
+    Ok(())
+}
+
+fn run(path: Option<&Path>, dir: &Path, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), String> {
+    let (scenario, base, name) = load(path)?;
     let mut built = scenario
         .build(&base)
         .map_err(|e: ScenarioError| e.to_string())?;

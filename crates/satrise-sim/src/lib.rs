@@ -15,6 +15,7 @@
 pub mod any_plant;
 pub mod bounds;
 pub mod cli;
+pub mod compare;
 pub mod controllers;
 pub mod disturbance;
 pub mod external;

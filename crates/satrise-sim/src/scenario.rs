@@ -92,6 +92,9 @@ pub struct Scenario {
     /// Metric windows.
     #[serde(default)]
     pub metrics: MetricsSpec,
+    /// The controllers `satrise compare` runs beside `controller` (ignored by `run`).
+    #[serde(default)]
+    pub baselines: Vec<ControllerSpec>,
 }
 
 /// A plant, by kind.
@@ -717,6 +720,15 @@ impl Scenario {
     /// [`ScenarioError`] naming the offending key.
     #[allow(clippy::too_many_lines)]
     pub fn build(&self, base: &Path) -> Result<Built, ScenarioError> {
+        self.build_with(base, &self.controller)
+    }
+
+    /// [`Scenario::build`] with another controller in place of `controller`.
+    ///
+    /// # Errors
+    /// [`ScenarioError`] naming the offending key.
+    #[allow(clippy::too_many_lines)]
+    pub fn build_with(&self, base: &Path, controller: &ControllerSpec) -> Result<Built, ScenarioError> {
         let plant = self.plant.build(base)?;
         let n = plant.dof();
         let model_inner = match &self.model.plant {
@@ -733,7 +745,7 @@ impl Scenario {
         if !(scale.is_finite() && scale > 0.0) {
             return Err(invalid("model.inertia_scale", "must be finite and > 0"));
         }
-        let controller = self.controller.build(n)?;
+        let controller = controller.build(n)?;
         if self.trajectory.joints.len() != n {
             return Err(invalid(
                 "trajectory.joints",

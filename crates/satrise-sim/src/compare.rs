@@ -1,0 +1,151 @@
+//! `satrise compare`: every controller of a scenario on the same plant, trajectory,
+//! disturbance and torque limits, with a table of measured metrics and an overlay plot.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use crate::plot::Figure;
+use crate::scenario::{ControllerSpec, Scenario, ScenarioError};
+use crate::simulate::SimResult;
+
+/// The measured outcome of one controller.
+#[derive(Debug, Clone)]
+pub struct CompareRow {
+    /// The controller's name.
+    pub name: String,
+    /// The run (log, metrics; monitor for SatRISE).
+    pub result: SimResult,
+    /// Max over joints of how far `e1_i` passes zero against its initial sign (rad).
+    pub overshoot: f64,
+    /// First time after which `max_i |e1_i|` stays below the settling band (s), if ever.
+    pub settling_time: Option<f64>,
+}
+
+/// The settling band: 2 % of the largest initial error, at least 1e-3 rad.
+pub fn settling_band(initial_error: f64) -> f64 {
+    (0.02 * initial_error).max(1e-3)
+}
+
+fn overshoot_and_settling(r: &SimResult) -> (f64, Option<f64>) {
+    let log = &r.log;
+    let n = log.dof;
+    let e0: Vec<f64> = log.e1.iter().take(n).copied().collect();
+    let band = settling_band(e0.iter().fold(0.0_f64, |a, e| a.max(e.abs())));
+    let mut overshoot = 0.0_f64;
+    let mut settled: Option<f64> = None;
+    for (k, t) in log.t.iter().enumerate() {
+        let row = log.e1.iter().skip(k * n).take(n);
+        let mut worst = 0.0_f64;
+        for (e, e_init) in row.zip(e0.iter()) {
+            if *e_init != 0.0 {
+                overshoot = overshoot.max(-e_init.signum() * e);
+            }
+            worst = worst.max(e.abs());
+        }
+        if worst > band {
+            settled = None;
+        } else if settled.is_none() {
+            settled = Some(*t);
+        }
+    }
+    (overshoot, settled)
+}
+
+/// Runs `scenario.controller` and every entry of `scenario.baselines`.
+///
+/// # Errors
+/// The first [`ScenarioError`] (a failed run of one controller is an error too: the
+/// comparison would be incomplete).
+pub fn compare(scenario: &Scenario, base: &Path) -> Result<Vec<CompareRow>, ScenarioError> {
+    let mut specs: Vec<&ControllerSpec> = vec![&scenario.controller];
+    specs.extend(scenario.baselines.iter());
+    let mut rows = Vec::with_capacity(specs.len());
+    for spec in specs {
+        let mut built = scenario.build_with(base, spec)?;
+        let name = built.controller.name().to_string();
+        let result = built.run(&mut |_| {})?;
+        let (overshoot, settling_time) = overshoot_and_settling(&result);
+        rows.push(CompareRow { name, result, overshoot, settling_time });
+    }
+    Ok(rows)
+}
+
+fn ratio(max: &[f64], limit: &[f64]) -> f64 {
+    max.iter().zip(limit.iter()).map(|(m, l)| m / l).fold(0.0, f64::max)
+}
+
+/// The comparison as a Markdown table (numbers as measured; the best value of each column
+/// where "best" is unambiguous is marked in the last line).
+pub fn table(rows: &[CompareRow]) -> String {
+    let mut s = String::new();
+    let window = rows.first().map_or(0.0, |r| r.result.metrics.window_start);
+    let _ = writeln!(
+        s,
+        "| controller | RMS e1 after {window:.1} s (rad) | max e1 after {window:.1} s (rad) | overshoot (rad) | settling (s) | max cmd / limit | max applied / limit | time near limit | energy (N^2 m^2 s) | bound violations |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        let m = &r.result.metrics;
+        let settle = r.settling_time.map_or_else(|| "never".to_string(), |t| format!("{t:.3}"));
+        let _ = writeln!(
+            s,
+            "| {} | {:.3e} | {:.3e} | {:.3e} | {} | {:.3} | {:.3} | {:.2}% | {:.1} | {} |",
+            r.name,
+            m.rms_e1,
+            m.max_e1,
+            r.overshoot,
+            settle,
+            ratio(&m.max_u_commanded, &m.limit),
+            ratio(&m.max_u, &m.limit),
+            100.0 * m.saturation_share,
+            m.control_energy,
+            m.bound_violations
+        );
+    }
+    let best = |f: &dyn Fn(&CompareRow) -> f64| {
+        let min = rows.iter().map(f).fold(f64::INFINITY, f64::min);
+        let names: Vec<&str> = rows.iter().filter(|r| f(r) == min).map(|r| r.name.as_str()).collect();
+        match names.len() {
+            0 => "none".to_string(),
+            k if k == rows.len() && k > 1 => "all equal".to_string(),
+            _ => names.join(" and "),
+        }
+    };
+    let _ = writeln!(
+        s,
+        "\nLowest RMS e1: {}; lowest max e1: {}; least overshoot: {}; fastest settling: {}; least energy: {}.",
+        best(&|r| r.result.metrics.rms_e1),
+        best(&|r| r.result.metrics.max_e1),
+        best(&|r| r.overshoot),
+        best(&|r| r.settling_time.unwrap_or(f64::INFINITY)),
+        best(&|r| r.result.metrics.control_energy),
+    );
+    s
+}
+
+/// An overlay plot: `e1` and `u` of every controller, per joint, with the limit.
+///
+/// # Errors
+/// The I/O error of writing the file.
+pub fn write_overlay(rows: &[CompareRow], path: &Path) -> std::io::Result<()> {
+    let n = rows.first().map_or(0, |r| r.result.log.dof);
+    let mut fig = Figure::new("Comparison: tracking error and torque").xlabel("t (s)");
+    for i in 0..n {
+        fig = fig.subplot(format!("e1_{i} (rad)"));
+        for r in rows {
+            let log = &r.result.log;
+            fig = fig.line(r.name.clone(), &log.t, &log.joint(&log.e1, i));
+        }
+    }
+    for i in 0..n {
+        fig = fig.subplot(format!("u_{i} (N m)"));
+        for r in rows {
+            let log = &r.result.log;
+            fig = fig.line(r.name.clone(), &log.t, &log.joint(&log.u, i));
+        }
+        if let Some(l) = rows.first().and_then(|r| r.result.metrics.limit.get(i)) {
+            fig = fig.symmetric_bound(format!("limit_{i}"), *l);
+        }
+    }
+    fig.write_svg(path)
+}
