@@ -104,7 +104,7 @@ pub fn table(rows: &[CompareRow]) -> String {
     }
     let best = |f: &dyn Fn(&CompareRow) -> f64| {
         let min = rows.iter().map(f).fold(f64::INFINITY, f64::min);
-        let names: Vec<&str> = rows.iter().filter(|r| f(r) == min).map(|r| r.name.as_str()).collect();
+        let names: Vec<&str> = rows.iter().filter(|r| f(r).total_cmp(&min).is_eq()).map(|r| r.name.as_str()).collect();
         match names.len() {
             0 => "none".to_string(),
             k if k == rows.len() && k > 1 => "all equal".to_string(),

@@ -35,6 +35,7 @@ pub struct ControlInput<'a> {
 
 /// Which model terms a controller reads (the simulator computes only those).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[allow(clippy::struct_excessive_bools)]
 pub struct Needs {
     /// `M` and `Mdot`.
     pub inertia: bool,
@@ -71,7 +72,7 @@ impl AnyController {
                 None => "rise",
                 Some(_) => match r.anti_windup() {
                     satrise_core::AntiWindup::None => "rise_clamped",
-                    _ => "rise_anti_windup",
+                    satrise_core::AntiWindup::ConditionalIntegration => "rise_anti_windup",
                 },
             },
             Self::PdFeedforward(_) => "pd_feedforward",

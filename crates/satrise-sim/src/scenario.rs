@@ -20,6 +20,7 @@ use crate::measurement::{Sensor, SensorConfig, SensorError, VelocitySource};
 use crate::metrics::MetricsOptions;
 use crate::plant::Plant;
 use crate::plants::{Link, NLinkArm, NLinkError, Pendulum, TwoLinkArm};
+use crate::rapier_plant::RapierPlant;
 use crate::robot::{ModelOptions, RobotError, UrdfPlant};
 use crate::simulate::{ControlMode, SimError, SimOptions, SimResult, Simulation};
 use crate::trajectory::{JointSpec, JointTrajectory, PointToPoint, SmoothSine};
@@ -135,6 +136,12 @@ pub enum PlantSpec {
         links: Vec<LinkSpec>,
         /// Gravity, m/s^2 (default 9.81).
         gravity: Option<f64>,
+    },
+    /// The synthetic serial arm of [`crate::robot::synthetic::serial_arm_urdf`] (URDF text
+    /// generated in code, so it needs no file).
+    SyntheticArm {
+        /// Number of revolute joints.
+        dof: usize,
     },
     /// A robot from a URDF file.
     Urdf {
@@ -484,9 +491,25 @@ pub struct SimulationSpec {
     /// Log every n-th sample.
     #[serde(default = "one_usize")]
     pub decimation: usize,
-    /// Run the Lyapunov monitor (default true).
+    /// Run the Lyapunov monitor (default true; off with the rapier engine).
     #[serde(default = "yes")]
     pub monitor: bool,
+    /// The true plant's integrator: "rk4" (default) or "rapier" (URDF plants only: the robot
+    /// in the rapier physics engine, f32, its own integrator; `substeps` engine steps per
+    /// control period).
+    #[serde(default)]
+    pub engine: EngineSpec,
+}
+
+/// The true plant's integrator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EngineSpec {
+    /// Our RK4 on our own rigid-body dynamics.
+    #[default]
+    Rk4,
+    /// The rapier physics engine.
+    Rapier,
 }
 
 fn one_usize() -> usize {
@@ -552,7 +575,7 @@ pub struct MetricsSpec {
 }
 
 /// Everything a run needs, built from a [`Scenario`].
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Built {
     /// The true plant.
     pub plant: AnyPlant,
@@ -568,6 +591,8 @@ pub struct Built {
     pub sensor: Option<Sensor>,
     /// The run options.
     pub options: SimOptions,
+    /// The rapier engine as the true plant, when `simulation.engine = "rapier"`.
+    pub external: Option<RapierPlant>,
 }
 
 fn invalid(key: &str, message: impl Into<String>) -> ScenarioError {
@@ -663,6 +688,15 @@ impl PlantSpec {
                     .collect();
                 AnyPlant::NLink(
                     NLinkArm::new(links, gravity.unwrap_or(9.81)).map_err(ScenarioError::NLink)?,
+                )
+            }
+            Self::SyntheticArm { dof } => {
+                if *dof == 0 || *dof > 64 {
+                    return Err(invalid("plant.dof", "must lie in 1..=64"));
+                }
+                let xml = crate::robot::synthetic::serial_arm_urdf(*dof);
+                AnyPlant::Urdf(
+                    UrdfPlant::from_urdf_str(&xml, &ModelOptions::default()).map_err(ScenarioError::Robot)?,
                 )
             }
             Self::Urdf {
@@ -888,7 +922,32 @@ impl Scenario {
                 Sensor::new(n, cfg).map_err(ScenarioError::Sensor)
             })
             .transpose()?;
+        let external = match (self.simulation.engine, &self.plant) {
+            (EngineSpec::Rk4, _) => None,
+            (EngineSpec::Rapier, PlantSpec::Urdf { path, actuated, locked }) => {
+                let options = ModelOptions {
+                    actuated: actuated.clone(),
+                    locked: locked.iter().map(|(k, v)| (k.clone(), *v)).collect(),
+                    ..ModelOptions::default()
+                };
+                Some(
+                    RapierPlant::from_urdf_file(base.join(path), &options)
+                        .map_err(|e| invalid("simulation.engine", e.to_string()))?,
+                )
+            }
+            (EngineSpec::Rapier, PlantSpec::SyntheticArm { dof }) => Some(
+                RapierPlant::from_urdf_str(
+                    &crate::robot::synthetic::serial_arm_urdf(*dof),
+                    &ModelOptions::default(),
+                )
+                .map_err(|e| invalid("simulation.engine", e.to_string()))?,
+            ),
+            (EngineSpec::Rapier, _) => {
+                return Err(invalid("simulation.engine", "rapier needs a urdf or synthetic_arm plant"));
+            }
+        };
         Ok(Built {
+            external,
             model: ScaledModel {
                 inner: model_inner,
                 inertia_scale: scale,
@@ -915,12 +974,16 @@ impl Built {
             trajectory: &self.trajectory,
             disturbance: &self.disturbance,
         };
-        sim.run(
-            &mut self.controller,
-            self.sensor.as_mut(),
-            &self.options,
-            progress,
-        )
+        match self.external.as_mut() {
+            Some(engine) => sim.run_external(
+                engine,
+                &mut self.controller,
+                self.sensor.as_mut(),
+                &self.options,
+                progress,
+            ),
+            None => sim.run(&mut self.controller, self.sensor.as_mut(), &self.options, progress),
+        }
         .map_err(ScenarioError::Simulation)
     }
 }

@@ -7,6 +7,7 @@ use satrise_core::{Sample, State};
 use crate::controllers::{AnyController, ControlInput, Needs};
 
 use crate::disturbance::{Disturbance, DisturbanceSample};
+use crate::external::ExternalPlant;
 use crate::integrator::Rk4;
 use crate::log::{Log, LogRow};
 use crate::measurement::Sensor;
@@ -355,9 +356,44 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
     /// [`SimError::Invalid`] for inconsistent sizes or options, [`SimError::Diverged`] when
     /// the plant state becomes non-finite (naming the time and signal),
     /// [`SimError::Controller`] when the controller refuses a sample.
-    #[allow(clippy::too_many_lines)]
     pub fn run(
         &self,
+        controller: &mut AnyController,
+        sensor: Option<&mut Sensor>,
+        options: &SimOptions,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<SimResult, SimError> {
+        self.run_impl(None, controller, sensor, options, progress)
+    }
+
+    /// [`Simulation::run`] against an independent physics engine: `external` is the true
+    /// plant, stepped `substeps` times per control period with the held torque minus the
+    /// disturbance `d(t)` at each engine step's start; `self.plant` only supplies sizes.
+    /// Sampled mode only; the Lyapunov monitor is off (it needs the truth's `q''`).
+    ///
+    /// # Errors
+    /// As [`Simulation::run`], and [`SimError::Invalid`] for continuous mode or an engine
+    /// whose dof differs, [`SimError::Diverged`] when the engine refuses a step.
+    pub fn run_external(
+        &self,
+        external: &mut dyn ExternalPlant,
+        controller: &mut AnyController,
+        sensor: Option<&mut Sensor>,
+        options: &SimOptions,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<SimResult, SimError> {
+        check_len("external plant", external.dof(), self.plant.dof())?;
+        if matches!(options.mode, ControlMode::Continuous { .. }) {
+            return Err(SimError::Invalid("an external physics engine needs the sampled mode".into()));
+        }
+        let options = SimOptions { monitor: false, ..options.clone() };
+        self.run_impl(Some(external), controller, sensor, &options, progress)
+    }
+
+    #[allow(clippy::too_many_lines)]
+    fn run_impl(
+        &self,
+        mut external: Option<&mut dyn ExternalPlant>,
         controller: &mut AnyController,
         mut sensor: Option<&mut Sensor>,
         options: &SimOptions,
@@ -400,6 +436,11 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
         x.rows_mut(0, n).copy_from(&options.q0);
         x.rows_mut(n, n).copy_from(&options.qdot0);
         let mut rk4 = Rk4::new(dim);
+        if let Some(engine) = external.as_deref_mut() {
+            engine
+                .reset(&options.q0, &options.qdot0)
+                .map_err(|e| SimError::Invalid(format!("external plant: {e}")))?;
+        }
         let mut held = DVector::zeros(n);
         let mut held_cmd = DVector::zeros(n);
         let mut out = DVector::zeros(n);
@@ -508,12 +549,26 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
             for j in 0..substeps {
                 #[allow(clippy::cast_precision_loss)]
                 let tj = t + j as f64 * h;
+                if let Some(engine) = external.as_deref_mut() {
+                    self.disturbance.eval(tj, &mut stage.dist);
+                    stage.net.copy_from(&stage.tau);
+                    stage.net -= &stage.dist.d;
+                    engine
+                        .step(&stage.net, h)
+                        .map_err(|_| SimError::Diverged { t: tj, signal: "external plant state" })?;
+                    continue;
+                }
                 rk4.step(
                     |ts, xs, dx| self.rhs(controller, &mut stage, continuous, limit, ts, xs, dx),
                     tj,
                     h,
                     &mut x,
                 )?;
+            }
+            if let Some(engine) = external.as_deref() {
+                engine.state(&mut stage.q, &mut stage.qdot);
+                x.rows_mut(0, n).copy_from(&stage.q);
+                x.rows_mut(n, n).copy_from(&stage.qdot);
             }
             if continuous {
                 x.rows_mut(2 * n, 2 * n).apply(|v| *v = v.clamp(-1.0, 1.0));

@@ -43,6 +43,7 @@ mod model;
 mod model_options;
 mod rnea;
 pub mod spatial;
+pub mod synthetic;
 mod urdf_loader;
 mod urdf_plant;
 

@@ -1,0 +1,42 @@
+//! A synthetic serial arm as URDF text, for benchmarks, examples and tests that must not
+//! depend on files outside the repository.
+
+use std::fmt::Write as _;
+
+/// A serial arm with `dof` revolute joints whose axes alternate z, y, z, y, ... (like a
+/// Panda or an iiwa), links 0.3 m apart that get lighter towards the tip (4 kg at the base,
+/// 0.7 factor per link), full non-diagonal inertia tensors with off-centre centres of mass,
+/// joint limits of +-2.9 rad, effort limits from 90 N m down, and viscous and Coulomb friction
+/// in `<dynamics>`. Deterministic: the same `dof` gives the same text.
+pub fn serial_arm_urdf(dof: usize) -> String {
+    let mut s = String::from("<?xml version=\"1.0\"?>\n<robot name=\"synthetic_arm\">\n");
+    let mut mass = 4.0_f64;
+    for i in 0..=dof {
+        #[allow(clippy::cast_precision_loss)]
+        let k = i as f64;
+        let (ixx, iyy, izz) = (0.02 * mass, 0.018 * mass, 0.012 * mass);
+        let (ixy, ixz, iyz) = (0.001 * mass, -0.0008 * mass, 0.0005 * mass);
+        let _ = write!(
+            s,
+            "  <link name=\"link{i}\">\n    <inertial>\n      <origin xyz=\"{:.3} {:.3} {:.3}\" rpy=\"0 0 0\"/>\n      <mass value=\"{mass:.4}\"/>\n      <inertia ixx=\"{ixx:.5}\" ixy=\"{ixy:.5}\" ixz=\"{ixz:.5}\" iyy=\"{iyy:.5}\" iyz=\"{iyz:.5}\" izz=\"{izz:.5}\"/>\n    </inertial>\n  </link>\n",
+            0.01 * (k + 1.0),
+            -0.005 * k,
+            0.12,
+        );
+        mass *= 0.7;
+    }
+    for i in 0..dof {
+        let axis = if i % 2 == 0 { "0 0 1" } else { "0 1 0" };
+        #[allow(clippy::cast_precision_loss)]
+        let effort = 90.0 - 10.0 * i as f64;
+        let _ = write!(
+            s,
+            "  <joint name=\"joint{}\" type=\"revolute\">\n    <parent link=\"link{i}\"/>\n    <child link=\"link{}\"/>\n    <origin xyz=\"0 0 {}\" rpy=\"0 0 0\"/>\n    <axis xyz=\"{axis}\"/>\n    <limit lower=\"-2.9\" upper=\"2.9\" effort=\"{effort:.1}\" velocity=\"2.5\"/>\n    <dynamics damping=\"0.5\" friction=\"0.2\"/>\n  </joint>\n",
+            i + 1,
+            i + 1,
+            if i == 0 { 0.1 } else { 0.3 },
+        );
+    }
+    s.push_str("</robot>\n");
+    s
+}
