@@ -21,9 +21,19 @@ fn bench_arm(c: &mut Criterion, dof: usize) {
     let qdd = DVector::from_fn(dof, |i, _| -0.2 + 0.05 * i as f64);
     let tau = DVector::from_fn(dof, |i, _| 1.0 + i as f64);
     let mut g = c.benchmark_group(format!("dynamics/{dof}dof"));
-    g.bench_function("crba", |b| b.iter(|| crba_unchecked(&model, &mut data, black_box(&q))));
+    g.bench_function("crba", |b| {
+        b.iter(|| crba_unchecked(&model, &mut data, black_box(&q)));
+    });
     g.bench_function("rnea", |b| {
-        b.iter(|| rnea_unchecked(&model, &mut data, black_box(&q), black_box(&qd), black_box(&qdd)));
+        b.iter(|| {
+            rnea_unchecked(
+                &model,
+                &mut data,
+                black_box(&q),
+                black_box(&qd),
+                black_box(&qdd),
+            );
+        });
     });
     g.bench_function("M_Cqdot_G", |b| {
         b.iter(|| dynamics_terms_unchecked(&model, &mut data, black_box(&q), black_box(&qd)));
@@ -35,7 +45,16 @@ fn bench_arm(c: &mut Criterion, dof: usize) {
         b.iter(|| mass_matrix_dot_unchecked(&model, &mut data, black_box(&q), black_box(&qd)));
     });
     g.bench_function("forward_dynamics", |b| {
-        b.iter(|| forward_dynamics_unchecked(&model, &mut data, black_box(&q), black_box(&qd), black_box(&tau), true));
+        b.iter(|| {
+            forward_dynamics_unchecked(
+                &model,
+                &mut data,
+                black_box(&q),
+                black_box(&qd),
+                black_box(&tau),
+                true,
+            )
+        });
     });
     g.finish();
 }

@@ -18,8 +18,14 @@ fn simulation(c: &mut Criterion) {
         let Ok(mut built) = scenario.build(Path::new(".")) else {
             unreachable!("the default scenario builds");
         };
-        let name = if monitor { "with_monitor" } else { "no_monitor" };
-        g.bench_function(name, |b| b.iter(|| black_box(built.run(&mut |_| {}).is_ok())));
+        let name = if monitor {
+            "with_monitor"
+        } else {
+            "no_monitor"
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| black_box(built.run(&mut |_| {}).is_ok()));
+        });
     }
     g.finish();
 }

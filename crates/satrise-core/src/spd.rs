@@ -53,7 +53,10 @@ where
 }
 
 /// In-place Cholesky on the lower triangle of the column-major `work` (n x n).
-fn cholesky_in_place<T: RealField + Copy, D: Dim>(work: &mut OMatrix<T, D, D>, n: usize) -> Result<(), Error>
+fn cholesky_in_place<T: RealField + Copy, D: Dim>(
+    work: &mut OMatrix<T, D, D>,
+    n: usize,
+) -> Result<(), Error>
 where
     DefaultAllocator: Allocator<D, D>,
 {
@@ -100,19 +103,37 @@ mod tests {
             check_spd(&Matrix2::new(1.0, 2.0, 2.0, 1.0), &mut w),
             Err(Error::NotPositiveDefinite)
         );
-        assert_eq!(check_spd(&Matrix2::new(1.0, 0.3, 0.0, 1.0), &mut w), Err(Error::NotSymmetric));
-        assert_eq!(check_spd(&Matrix2::<f64>::zeros(), &mut w), Err(Error::NotPositiveDefinite));
+        assert_eq!(
+            check_spd(&Matrix2::new(1.0, 0.3, 0.0, 1.0), &mut w),
+            Err(Error::NotSymmetric)
+        );
+        assert_eq!(
+            check_spd(&Matrix2::<f64>::zeros(), &mut w),
+            Err(Error::NotPositiveDefinite)
+        );
         assert_eq!(
             check_spd(&Matrix2::new(-1.0, 0.0, 0.0, -1.0), &mut w),
             Err(Error::NotPositiveDefinite)
         );
         // Huge and denormal scales are fine.
-        assert_eq!(check_spd(&Matrix2::new(1.7e308, 1e308, 1e308, 1.7e308), &mut w), Ok(()));
-        assert_eq!(check_spd(&Matrix2::new(1e-310, 0.0, 0.0, 1e-310), &mut w), Ok(()));
+        assert_eq!(
+            check_spd(&Matrix2::new(1.7e308, 1e308, 1e308, 1.7e308), &mut w),
+            Ok(())
+        );
+        assert_eq!(
+            check_spd(&Matrix2::new(1e-310, 0.0, 0.0, 1e-310), &mut w),
+            Ok(())
+        );
         // Rounding-level asymmetry (as from a CRBA that fills both triangles) is accepted.
-        assert_eq!(check_spd(&Matrix2::new(2.0, 0.5, 0.5 + 1e-15, 1.0), &mut w), Ok(()));
+        assert_eq!(
+            check_spd(&Matrix2::new(2.0, 0.5, 0.5 + 1e-15, 1.0), &mut w),
+            Ok(())
+        );
         let mut w32 = Matrix2::<f32>::zeros();
-        assert_eq!(check_spd(&Matrix2::new(3e38_f32, 1e38, 1e38, 3e38), &mut w32), Ok(()));
+        assert_eq!(
+            check_spd(&Matrix2::new(3e38_f32, 1e38, 1e38, 3e38), &mut w32),
+            Ok(())
+        );
     }
 
     #[test]

@@ -154,17 +154,33 @@ impl<P: Plant> Plant for ScaledModel<P> {
         self.inner.dof()
     }
     fn workspace(&self) -> Self::Workspace {
-        (self.inner.workspace(), DVector::zeros(self.inner.dof()), DVector::zeros(self.inner.dof()))
+        (
+            self.inner.workspace(),
+            DVector::zeros(self.inner.dof()),
+            DVector::zeros(self.inner.dof()),
+        )
     }
     fn mass_matrix(&self, ws: &mut Self::Workspace, q: &DVector<f64>, out: &mut DMatrix<f64>) {
         self.inner.mass_matrix(&mut ws.0, q, out);
         *out *= self.inertia_scale;
     }
-    fn mass_matrix_dot(&self, ws: &mut Self::Workspace, q: &DVector<f64>, qdot: &DVector<f64>, out: &mut DMatrix<f64>) {
+    fn mass_matrix_dot(
+        &self,
+        ws: &mut Self::Workspace,
+        q: &DVector<f64>,
+        qdot: &DVector<f64>,
+        out: &mut DMatrix<f64>,
+    ) {
         self.inner.mass_matrix_dot(&mut ws.0, q, qdot, out);
         *out *= self.inertia_scale;
     }
-    fn coriolis_product(&self, ws: &mut Self::Workspace, q: &DVector<f64>, qdot: &DVector<f64>, out: &mut DVector<f64>) {
+    fn coriolis_product(
+        &self,
+        ws: &mut Self::Workspace,
+        q: &DVector<f64>,
+        qdot: &DVector<f64>,
+        out: &mut DVector<f64>,
+    ) {
         self.inner.coriolis_product(&mut ws.0, q, qdot, out);
         *out *= self.inertia_scale;
     }

@@ -56,7 +56,13 @@ impl<W> NdEvaluator<W> {
         let [minus, mid, plus] = &mut self.sd;
         for (sd, dt) in [(minus, -ND_STEP), (plus, ND_STEP), (mid, 0.0)] {
             trajectory.eval(t + dt, &mut self.reference);
-            plant.inverse_dynamics(&mut self.ws, &self.reference.q, &self.reference.qd, &self.reference.qdd, sd);
+            plant.inverse_dynamics(
+                &mut self.ws,
+                &self.reference.q,
+                &self.reference.qd,
+                &self.reference.qdd,
+                sd,
+            );
         }
         disturbance.eval(t, &mut self.dist);
         let [minus, mid, plus] = &self.sd;
@@ -100,7 +106,11 @@ pub fn estimate_m_lower<P: Plant>(
     if lower.len() != n || upper.len() != n {
         return None;
     }
-    if lower.iter().zip(upper.iter()).any(|(l, u)| !(l.is_finite() && u.is_finite() && l <= u)) {
+    if lower
+        .iter()
+        .zip(upper.iter())
+        .any(|(l, u)| !(l.is_finite() && u.is_finite() && l <= u))
+    {
         return None;
     }
     let mut ws = plant.workspace();
@@ -134,7 +144,11 @@ pub fn estimate_nd_bounds<P: Plant>(
     let mut ev = NdEvaluator::new(plant.dof(), plant.workspace());
     let (mut z1, mut z2) = (0.0_f64, 0.0_f64);
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-    let steps = if dt > 0.0 && t_end.is_finite() { (t_end / dt).ceil().max(0.0) as usize } else { 0 };
+    let steps = if dt > 0.0 && t_end.is_finite() {
+        (t_end / dt).ceil().max(0.0) as usize
+    } else {
+        0
+    };
     for k in 0..=steps {
         #[allow(clippy::cast_precision_loss)]
         let t = (k as f64 * dt).min(t_end);
@@ -164,11 +178,20 @@ pub fn design_for_plant<P: Plant>(
     safety: f64,
     spec: &DesignSpec<f64>,
 ) -> Result<(Bounds<f64>, Design<f64, nalgebra::Dyn>), GainError> {
-    let m_lower = estimate_m_lower(plant, lower, upper, 2000, 1)
-        .ok_or(GainError::NonFinite { param: satrise_core::Param::MLower })?;
+    let m_lower = estimate_m_lower(plant, lower, upper, 2000, 1).ok_or(GainError::NonFinite {
+        param: satrise_core::Param::MLower,
+    })?;
     let (z1, z2) = estimate_nd_bounds(plant, trajectory, disturbance, t_end, 1e-3);
-    let s = if safety.is_finite() && safety >= 1.0 { safety } else { 1.0 };
-    let bounds = Bounds { m_lower: m_lower / s, zeta_nd1: z1 * s, zeta_nd2: z2 * s };
+    let s = if safety.is_finite() && safety >= 1.0 {
+        safety
+    } else {
+        1.0
+    };
+    let bounds = Bounds {
+        m_lower: m_lower / s,
+        zeta_nd1: z1 * s,
+        zeta_nd2: z2 * s,
+    };
     let design = design_gains(gamma1, &DesignSpec { bounds, ..*spec })?;
     Ok((bounds, design))
 }

@@ -52,18 +52,26 @@ pub enum Command {
 /// Arguments of `satrise gains`.
 #[derive(Debug, Args)]
 pub struct GainsArgs {
+    /// Estimate m_lower, zeta_Nd1 and zeta_Nd2 from this scenario's plant, trajectory and
+    /// disturbance (m_lower over q0 +- 1 rad and the trajectory's range), and take gamma1
+    /// from its controller unless --gamma1 is given.
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
+    /// Safety factor on the estimated bounds (with --scenario).
+    #[arg(long, default_value_t = 1.2)]
+    pub safety: f64,
     /// Torque limits gamma1 per joint, comma-separated (N m).
-    #[arg(long, value_delimiter = ',', required = true)]
+    #[arg(long, value_delimiter = ',')]
     pub gamma1: Vec<f64>,
     /// Lower bound of M's eigenvalues, m_lower.
     #[arg(long)]
-    pub m_lower: f64,
+    pub m_lower: Option<f64>,
     /// Bound zeta_Nd1 on ||Nd||.
     #[arg(long)]
-    pub zeta_nd1: f64,
+    pub zeta_nd1: Option<f64>,
     /// Bound zeta_Nd2 on ||Nd'||.
     #[arg(long)]
-    pub zeta_nd2: f64,
+    pub zeta_nd2: Option<f64>,
     /// zeta (default: chosen by the designer, or the middle of the admissible interval).
     #[arg(long)]
     pub zeta: Option<f64>,
@@ -175,15 +183,22 @@ fn compare_cmd(path: Option<&Path>, dir: &Path, out: &mut dyn Write) -> Result<(
     let table = crate::compare::table(&rows);
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let md = dir.join("compare.md");
-    std::fs::write(&md, format!("Scenario: {name}\n\n{table}")).map_err(|e| format!("cannot write {}: {e}", md.display()))?;
+    std::fs::write(&md, format!("Scenario: {name}\n\n{table}"))
+        .map_err(|e| format!("cannot write {}: {e}", md.display()))?;
     let svg = dir.join("compare.svg");
-    crate::compare::write_overlay(&rows, &svg).map_err(|e| format!("cannot write {}: {e}", svg.display()))?;
+    crate::compare::write_overlay(&rows, &svg)
+        .map_err(|e| format!("cannot write {}: {e}", svg.display()))?;
     let _ = writeln!(out, "scenario: {name}\n\n{table}");
     let _ = writeln!(out, "wrote {}\nwrote {}", md.display(), svg.display());
     Ok(())
 }
 
-fn run(path: Option<&Path>, dir: &Path, out: &mut dyn Write, err: &mut dyn Write) -> Result<(), String> {
+fn run(
+    path: Option<&Path>,
+    dir: &Path,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> Result<(), String> {
     let (scenario, base, name) = load(path)?;
     let mut built = scenario
         .build(&base)
@@ -269,7 +284,10 @@ pub fn summary(name: &str, r: &SimResult) -> String {
             s,
             "{:<40} {:>14}",
             "  samples at the clamp (|w_i| = 1)",
-            format!("{} ({} V_L rises)", mon.clamped_samples, mon.v_increases_clamped)
+            format!(
+                "{} ({} V_L rises)",
+                mon.clamped_samples, mon.v_increases_clamped
+            )
         );
         if let Some(t) = mon.first_v_increase {
             let _ = writeln!(
@@ -371,12 +389,83 @@ fn write_plots(r: &SimResult, dir: &Path) -> Result<Vec<PathBuf>, String> {
     Ok(written)
 }
 
-fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
-    let gamma1 = DVector::from_vec(a.gamma1.clone());
+/// Bounds and torque limits from a scenario: `m_lower` over the box spanned by `q0 +- 1` rad
+/// and the desired trajectory's samples, zeta_Nd1/2 along the trajectory and disturbance.
+fn scenario_bounds(
+    path: &Path,
+    safety: f64,
+) -> Result<(Bounds<f64>, Option<DVector<f64>>), String> {
+    use crate::bounds::{estimate_m_lower, estimate_nd_bounds};
+    use crate::plant::Plant;
+    use crate::trajectory::{Trajectory, TrajectorySample};
+    let scenario = Scenario::from_file(path).map_err(|e| e.to_string())?;
+    let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let built = scenario.build(&base).map_err(|e| e.to_string())?;
+    let n = built.plant.dof();
+    let mut lower = &built.options.q0 - DVector::from_element(n, 1.0);
+    let mut upper = &built.options.q0 + DVector::from_element(n, 1.0);
+    let mut sample = TrajectorySample::new(n);
+    let duration = built.options.duration;
+    for k in 0..=1000 {
+        built
+            .trajectory
+            .eval(duration * f64::from(k) / 1000.0, &mut sample);
+        lower.zip_apply(&sample.q, |l, q| *l = l.min(q - 0.1));
+        upper.zip_apply(&sample.q, |u, q| *u = u.max(q + 0.1));
+    }
+    let m_lower = estimate_m_lower(&built.plant, &lower, &upper, 2000, 1)
+        .ok_or("cannot sample M(q) over the scenario's region")?;
+    let (z1, z2) = estimate_nd_bounds(
+        &built.plant,
+        &built.trajectory,
+        &built.disturbance,
+        duration,
+        1e-3,
+    );
+    let s = safety.max(1.0);
     let bounds = Bounds {
-        m_lower: a.m_lower,
-        zeta_nd1: a.zeta_nd1,
-        zeta_nd2: a.zeta_nd2,
+        m_lower: m_lower / s,
+        zeta_nd1: z1 * s,
+        zeta_nd2: z2 * s,
+    };
+    let gamma1 = built
+        .controller
+        .satrise()
+        .map(|c| c.gains().gamma1().clone());
+    Ok((bounds, gamma1))
+}
+
+fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
+    let (estimated, scenario_gamma1) = match &a.scenario {
+        Some(p) => {
+            let (b, g) = scenario_bounds(p, a.safety)?;
+            let _ = writeln!(
+                out,
+                "estimated from {} (safety {}): m_lower = {:.4}, zeta_Nd1 = {:.3}, zeta_Nd2 = {:.3}",
+                p.display(),
+                a.safety,
+                b.m_lower,
+                b.zeta_nd1,
+                b.zeta_nd2
+            );
+            (Some(b), g)
+        }
+        None => (None, None),
+    };
+    let gamma1 = if a.gamma1.is_empty() {
+        scenario_gamma1.ok_or("--gamma1 is required (or --scenario with a satrise controller)")?
+    } else {
+        DVector::from_vec(a.gamma1.clone())
+    };
+    let pick = |given: Option<f64>, est: Option<f64>, name: &str| {
+        given
+            .or(est)
+            .ok_or_else(|| format!("--{name} is required (or --scenario)"))
+    };
+    let bounds = Bounds {
+        m_lower: pick(a.m_lower, estimated.map(|b| b.m_lower), "m-lower")?,
+        zeta_nd1: pick(a.zeta_nd1, estimated.map(|b| b.zeta_nd1), "zeta-nd1")?,
+        zeta_nd2: pick(a.zeta_nd2, estimated.map(|b| b.zeta_nd2), "zeta-nd2")?,
     };
     if a.check {
         let need = |v: Option<f64>, name: &str| v.ok_or_else(|| format!("--check needs --{name}"));

@@ -65,13 +65,21 @@ pub fn compare(scenario: &Scenario, base: &Path) -> Result<Vec<CompareRow>, Scen
         let name = built.controller.name().to_string();
         let result = built.run(&mut |_| {})?;
         let (overshoot, settling_time) = overshoot_and_settling(&result);
-        rows.push(CompareRow { name, result, overshoot, settling_time });
+        rows.push(CompareRow {
+            name,
+            result,
+            overshoot,
+            settling_time,
+        });
     }
     Ok(rows)
 }
 
 fn ratio(max: &[f64], limit: &[f64]) -> f64 {
-    max.iter().zip(limit.iter()).map(|(m, l)| m / l).fold(0.0, f64::max)
+    max.iter()
+        .zip(limit.iter())
+        .map(|(m, l)| m / l)
+        .fold(0.0, f64::max)
 }
 
 /// The comparison as a Markdown table (numbers as measured; the best value of each column
@@ -86,7 +94,9 @@ pub fn table(rows: &[CompareRow]) -> String {
     let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         let m = &r.result.metrics;
-        let settle = r.settling_time.map_or_else(|| "never".to_string(), |t| format!("{t:.3}"));
+        let settle = r
+            .settling_time
+            .map_or_else(|| "never".to_string(), |t| format!("{t:.3}"));
         let _ = writeln!(
             s,
             "| {} | {:.3e} | {:.3e} | {:.3e} | {} | {:.3} | {:.3} | {:.2}% | {:.1} | {} |",
@@ -104,7 +114,11 @@ pub fn table(rows: &[CompareRow]) -> String {
     }
     let best = |f: &dyn Fn(&CompareRow) -> f64| {
         let min = rows.iter().map(f).fold(f64::INFINITY, f64::min);
-        let names: Vec<&str> = rows.iter().filter(|r| f(r).total_cmp(&min).is_eq()).map(|r| r.name.as_str()).collect();
+        let names: Vec<&str> = rows
+            .iter()
+            .filter(|r| f(r).total_cmp(&min).is_eq())
+            .map(|r| r.name.as_str())
+            .collect();
         match names.len() {
             0 => "none".to_string(),
             k if k == rows.len() && k > 1 => "all equal".to_string(),

@@ -3,8 +3,7 @@
 
 use nalgebra::{DMatrix, DVector, Dyn};
 use satrise_core::{
-    BaselineSample, ComputedTorque, DSatRise, Error, Mode, PdFeedforward, Rise, Sample,
-    SaturatedPd,
+    BaselineSample, ComputedTorque, DSatRise, Error, Mode, PdFeedforward, Rise, Sample, SaturatedPd,
 };
 
 /// Everything a controller may read at one sample (all vectors length n). The simulator fills
@@ -95,11 +94,24 @@ impl AnyController {
     /// The model terms it reads.
     pub fn needs(&self) -> Needs {
         match self {
-            Self::SatRise(_) => Needs { inertia: true, ..Needs::default() },
+            Self::SatRise(_) => Needs {
+                inertia: true,
+                ..Needs::default()
+            },
             Self::Rise(_) => Needs::default(),
-            Self::PdFeedforward(_) => Needs { feedforward: true, ..Needs::default() },
-            Self::SaturatedPd(_) => Needs { gravity: true, ..Needs::default() },
-            Self::ComputedTorque(_) => Needs { inertia: true, bias: true, ..Needs::default() },
+            Self::PdFeedforward(_) => Needs {
+                feedforward: true,
+                ..Needs::default()
+            },
+            Self::SaturatedPd(_) => Needs {
+                gravity: true,
+                ..Needs::default()
+            },
+            Self::ComputedTorque(_) => Needs {
+                inertia: true,
+                bias: true,
+                ..Needs::default()
+            },
         }
     }
 

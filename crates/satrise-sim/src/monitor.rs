@@ -174,7 +174,8 @@ impl<W> LyapunovMonitor<W> {
         qddot: &DVector<f64>,
         state: &State<f64, Dyn>,
     ) {
-        self.nd.eval(truth.plant, truth.trajectory, truth.disturbance, t);
+        self.nd
+            .eval(truth.plant, truth.trajectory, truth.disturbance, t);
         let g = &self.gains;
         let (a1, a2, a3, g2, beta) = (g.alpha1(), g.alpha2(), g.alpha3(), g.gamma2(), g.beta());
         let r = self.nd.reference();
@@ -207,7 +208,9 @@ impl<W> LyapunovMonitor<W> {
                 *x = e1d;
             }
         }
-        truth.plant.mass_matrix(self.nd.workspace_mut(), q, &mut self.m);
+        truth
+            .plant
+            .mass_matrix(self.nd.workspace_mut(), q, &mut self.m);
         self.mr.gemv(1.0, &self.m, &self.r, 0.0);
         let rmr = self.r.dot(&self.mr);
         let min_eig = self.m.clone().symmetric_eigenvalues().min();

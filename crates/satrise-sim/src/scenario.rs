@@ -8,8 +8,8 @@ use std::path::Path;
 
 use nalgebra::{DVector, Dyn};
 use satrise_core::{
-    AntiWindup, ComputedTorque, DSatRise, GainError, Gains, Law, PdFeedforward, PdGains, Rise, RiseGains,
-    SaturatedPd,
+    AntiWindup, ComputedTorque, DSatRise, GainError, Gains, Law, PdFeedforward, PdGains, Rise,
+    RiseGains, SaturatedPd,
 };
 use serde::Deserialize;
 
@@ -278,6 +278,7 @@ impl ControllerSpec {
     ///
     /// # Errors
     /// [`ScenarioError::Invalid`] naming a missing or unused key, or [`ScenarioError::Gains`].
+    #[allow(clippy::too_many_lines)]
     pub fn build(&self, n: usize) -> Result<AnyController, ScenarioError> {
         use ControllerKind as K;
         let kind = self.kind;
@@ -291,23 +292,46 @@ impl ControllerSpec {
             ("beta", self.beta.is_some(), &[K::Satrise, K::Rise]),
             ("ks", self.ks.is_some(), &[K::Rise]),
             ("anti_windup", self.anti_windup.is_some(), &[K::Rise]),
-            ("kp", self.kp.is_some(), &[K::PdFeedforward, K::SaturatedPd, K::ComputedTorque]),
-            ("kd", self.kd.is_some(), &[K::PdFeedforward, K::SaturatedPd, K::ComputedTorque]),
+            (
+                "kp",
+                self.kp.is_some(),
+                &[K::PdFeedforward, K::SaturatedPd, K::ComputedTorque],
+            ),
+            (
+                "kd",
+                self.kd.is_some(),
+                &[K::PdFeedforward, K::SaturatedPd, K::ComputedTorque],
+            ),
             ("s_p", self.s_p.is_some(), &[K::SaturatedPd]),
             ("s_d", self.s_d.is_some(), &[K::SaturatedPd]),
-            ("limit", self.limit.is_some(), &[K::Rise, K::PdFeedforward, K::SaturatedPd, K::ComputedTorque]),
+            (
+                "limit",
+                self.limit.is_some(),
+                &[K::Rise, K::PdFeedforward, K::SaturatedPd, K::ComputedTorque],
+            ),
         ];
         for (key, present, kinds) in keys {
             if present && !kinds.contains(&kind) {
-                return Err(invalid(&format!("controller.{key}"), format!("is not used by kind = {}", kind.name())));
+                return Err(invalid(
+                    &format!("controller.{key}"),
+                    format!("is not used by kind = {}", kind.name()),
+                ));
             }
         }
         let need = |v: Option<f64>, key: &str| {
-            v.ok_or_else(|| invalid(&format!("controller.{key}"), format!("is required for kind = {}", kind.name())))
+            v.ok_or_else(|| {
+                invalid(
+                    &format!("controller.{key}"),
+                    format!("is required for kind = {}", kind.name()),
+                )
+            })
         };
         let need_vec = |v: &Option<PerJoint>, key: &str| match v {
             Some(v) => per_joint(&format!("controller.{key}"), v, n),
-            None => Err(invalid(&format!("controller.{key}"), format!("is required for kind = {}", kind.name()))),
+            None => Err(invalid(
+                &format!("controller.{key}"),
+                format!("is required for kind = {}", kind.name()),
+            )),
         };
         let gains_err = ScenarioError::Gains;
         Ok(match kind {
@@ -336,7 +360,11 @@ impl ControllerSpec {
                     need(self.beta, "beta")?,
                 )
                 .map_err(gains_err)?;
-                let limit = self.limit.as_ref().map(|l| per_joint("controller.limit", l, n)).transpose()?;
+                let limit = self
+                    .limit
+                    .as_ref()
+                    .map(|l| per_joint("controller.limit", l, n))
+                    .transpose()?;
                 let aw = if self.anti_windup.unwrap_or(false) {
                     AntiWindup::ConditionalIntegration
                 } else {
@@ -345,15 +373,25 @@ impl ControllerSpec {
                 AnyController::Rise(Rise::new(gains, Dyn(n), limit, aw).map_err(gains_err)?)
             }
             K::PdFeedforward | K::SaturatedPd | K::ComputedTorque => {
-                let pd = PdGains::new(need_vec(&self.kp, "kp")?, need_vec(&self.kd, "kd")?).map_err(gains_err)?;
+                let pd = PdGains::new(need_vec(&self.kp, "kp")?, need_vec(&self.kd, "kd")?)
+                    .map_err(gains_err)?;
                 let limit = need_vec(&self.limit, "limit")?;
                 match kind {
-                    K::PdFeedforward => AnyController::PdFeedforward(PdFeedforward::new(pd, limit).map_err(gains_err)?),
-                    K::SaturatedPd => AnyController::SaturatedPd(
-                        SaturatedPd::new(pd, need_vec(&self.s_p, "s_p")?, need_vec(&self.s_d, "s_d")?, limit)
-                            .map_err(gains_err)?,
+                    K::PdFeedforward => AnyController::PdFeedforward(
+                        PdFeedforward::new(pd, limit).map_err(gains_err)?,
                     ),
-                    _ => AnyController::ComputedTorque(ComputedTorque::new(pd, limit).map_err(gains_err)?),
+                    K::SaturatedPd => AnyController::SaturatedPd(
+                        SaturatedPd::new(
+                            pd,
+                            need_vec(&self.s_p, "s_p")?,
+                            need_vec(&self.s_d, "s_d")?,
+                            limit,
+                        )
+                        .map_err(gains_err)?,
+                    ),
+                    _ => AnyController::ComputedTorque(
+                        ComputedTorque::new(pd, limit).map_err(gains_err)?,
+                    ),
                 }
             }
         })
@@ -696,7 +734,8 @@ impl PlantSpec {
                 }
                 let xml = crate::robot::synthetic::serial_arm_urdf(*dof);
                 AnyPlant::Urdf(
-                    UrdfPlant::from_urdf_str(&xml, &ModelOptions::default()).map_err(ScenarioError::Robot)?,
+                    UrdfPlant::from_urdf_str(&xml, &ModelOptions::default())
+                        .map_err(ScenarioError::Robot)?,
                 )
             }
             Self::Urdf {
@@ -762,7 +801,11 @@ impl Scenario {
     /// # Errors
     /// [`ScenarioError`] naming the offending key.
     #[allow(clippy::too_many_lines)]
-    pub fn build_with(&self, base: &Path, controller: &ControllerSpec) -> Result<Built, ScenarioError> {
+    pub fn build_with(
+        &self,
+        base: &Path,
+        controller: &ControllerSpec,
+    ) -> Result<Built, ScenarioError> {
         let plant = self.plant.build(base)?;
         let n = plant.dof();
         let model_inner = match &self.model.plant {
@@ -924,7 +967,14 @@ impl Scenario {
             .transpose()?;
         let external = match (self.simulation.engine, &self.plant) {
             (EngineSpec::Rk4, _) => None,
-            (EngineSpec::Rapier, PlantSpec::Urdf { path, actuated, locked }) => {
+            (
+                EngineSpec::Rapier,
+                PlantSpec::Urdf {
+                    path,
+                    actuated,
+                    locked,
+                },
+            ) => {
                 let options = ModelOptions {
                     actuated: actuated.clone(),
                     locked: locked.iter().map(|(k, v)| (k.clone(), *v)).collect(),
@@ -943,7 +993,10 @@ impl Scenario {
                 .map_err(|e| invalid("simulation.engine", e.to_string()))?,
             ),
             (EngineSpec::Rapier, _) => {
-                return Err(invalid("simulation.engine", "rapier needs a urdf or synthetic_arm plant"));
+                return Err(invalid(
+                    "simulation.engine",
+                    "rapier needs a urdf or synthetic_arm plant",
+                ));
             }
         };
         Ok(Built {
@@ -982,7 +1035,12 @@ impl Built {
                 &self.options,
                 progress,
             ),
-            None => sim.run(&mut self.controller, self.sensor.as_mut(), &self.options, progress),
+            None => sim.run(
+                &mut self.controller,
+                self.sensor.as_mut(),
+                &self.options,
+                progress,
+            ),
         }
         .map_err(ScenarioError::Simulation)
     }

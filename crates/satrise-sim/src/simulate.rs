@@ -225,7 +225,8 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
                 "period/step must be finite, > 0 and <= duration, and substeps >= 1".into(),
             ));
         }
-        if matches!(options.mode, ControlMode::Continuous { .. }) && controller.satrise().is_none() {
+        if matches!(options.mode, ControlMode::Continuous { .. }) && controller.satrise().is_none()
+        {
             return Err(SimError::Invalid(format!(
                 "continuous mode integrates the saturated RISE state; use the sampled mode for {}",
                 controller.name()
@@ -258,14 +259,22 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
         }
         if needs.inertia {
             self.model.mass_matrix(&mut p.model_ws, &p.q_meas, &mut p.m);
-            self.model.mass_matrix_dot(&mut p.model_ws, &p.q_meas, &p.qdot_meas, &mut p.m_dot);
+            self.model
+                .mass_matrix_dot(&mut p.model_ws, &p.q_meas, &p.qdot_meas, &mut p.m_dot);
         }
         if needs.bias {
             p.net.fill(0.0);
-            self.model.inverse_dynamics(&mut p.model_ws, &p.q_meas, &p.qdot_meas, &p.net, &mut p.bias);
+            self.model.inverse_dynamics(
+                &mut p.model_ws,
+                &p.q_meas,
+                &p.qdot_meas,
+                &p.net,
+                &mut p.bias,
+            );
         }
         if needs.gravity {
-            self.model.gravity(&mut p.model_ws, &p.q_meas, &mut p.gravity);
+            self.model
+                .gravity(&mut p.model_ws, &p.q_meas, &mut p.gravity);
         }
         if needs.feedforward {
             self.model.inverse_dynamics(
@@ -320,7 +329,15 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
             return Err(SimError::Diverged { t, signal: "q'" });
         }
         if let (true, Some(controller)) = (continuous, controller.satrise_mut()) {
-            self.model_terms(p, t, None, Needs { inertia: true, ..Needs::default() });
+            self.model_terms(
+                p,
+                t,
+                None,
+                Needs {
+                    inertia: true,
+                    ..Needs::default()
+                },
+            );
             p.state.w.copy_from(&x.rows(2 * n, n));
             p.state.s.copy_from(&x.rows(3 * n, n));
             let sample = Sample {
@@ -384,9 +401,14 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
     ) -> Result<SimResult, SimError> {
         check_len("external plant", external.dof(), self.plant.dof())?;
         if matches!(options.mode, ControlMode::Continuous { .. }) {
-            return Err(SimError::Invalid("an external physics engine needs the sampled mode".into()));
+            return Err(SimError::Invalid(
+                "an external physics engine needs the sampled mode".into(),
+            ));
         }
-        let options = SimOptions { monitor: false, ..options.clone() };
+        let options = SimOptions {
+            monitor: false,
+            ..options.clone()
+        };
         self.run_impl(Some(external), controller, sensor, &options, progress)
     }
 
@@ -445,7 +467,10 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
         let mut held_cmd = DVector::zeros(n);
         let mut out = DVector::zeros(n);
         let mut cmd = DVector::zeros(n);
-        let zero_state = State::<f64, Dyn> { w: DVector::zeros(n), s: DVector::zeros(n) };
+        let zero_state = State::<f64, Dyn> {
+            w: DVector::zeros(n),
+            s: DVector::zeros(n),
+        };
         let zero = DVector::zeros(n);
         let progress_every = (samples / 100).max(1);
         #[allow(clippy::cast_precision_loss)]
@@ -462,7 +487,14 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
             if !finite(&p.qdot) {
                 return Err(SimError::Diverged { t, signal: "q'" });
             }
-            let step_needs = if continuous { Needs { inertia: true, ..Needs::default() } } else { needs };
+            let step_needs = if continuous {
+                Needs {
+                    inertia: true,
+                    ..Needs::default()
+                }
+            } else {
+                needs
+            };
             self.model_terms(&mut p, t, sensor.as_deref_mut(), step_needs);
             if let (true, Some(sat)) = (continuous, controller.satrise_mut()) {
                 let sample = Sample {
@@ -475,7 +507,8 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
                 };
                 p.state.w.copy_from(&x.rows(2 * n, n));
                 p.state.s.copy_from(&x.rows(3 * n, n));
-                sat.set_state(&p.state).map_err(|source| SimError::Controller { t, source })?;
+                sat.set_state(&p.state)
+                    .map_err(|source| SimError::Controller { t, source })?;
                 let sig = sat
                     .derivative(&p.state, &sample, &mut p.deriv)
                     .map_err(|source| SimError::Controller { t, source })?;
@@ -553,9 +586,10 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
                     self.disturbance.eval(tj, &mut stage.dist);
                     stage.net.copy_from(&stage.tau);
                     stage.net -= &stage.dist.d;
-                    engine
-                        .step(&stage.net, h)
-                        .map_err(|_| SimError::Diverged { t: tj, signal: "external plant state" })?;
+                    engine.step(&stage.net, h).map_err(|_| SimError::Diverged {
+                        t: tj,
+                        signal: "external plant state",
+                    })?;
                     continue;
                 }
                 rk4.step(

@@ -123,3 +123,15 @@ fn gains_subcommand_designs_and_checks() {
     assert_ne!(code, 0);
     assert!(out.contains("FAILS"), "{out}");
 }
+
+#[test]
+fn gains_subcommand_estimates_bounds_from_a_scenario() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/default.toml");
+    let (code, out, err) = cli(&["gains", "--scenario", path]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("estimated from"), "{out}");
+    assert!(!out.contains("FAILS"), "{out}");
+    let (code, _, err) = cli(&["gains", "--gamma1", "30,8"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--m-lower is required"), "{err}");
+}

@@ -31,7 +31,11 @@ fn large_offset_satrise_stays_within_its_bound_and_baselines_clamp() {
         let exceeded = m.max_u_commanded.iter().zip(&m.limit).any(|(c, l)| c > l);
         assert!(exceeded, "{}: the clamp never acted", r.name);
         assert!(m.bound_violations > 0, "{}", r.name);
-        assert!(m.max_u.iter().zip(&m.limit).all(|(u, l)| u <= l), "{}: applied above the clamp", r.name);
+        assert!(
+            m.max_u.iter().zip(&m.limit).all(|(u, l)| u <= l),
+            "{}: applied above the clamp",
+            r.name
+        );
     }
 }
 
@@ -49,7 +53,10 @@ fn every_baseline_tracks_the_default_scenario_with_generous_limits() {
     let rows = compare(&s, Path::new(".")).unwrap();
     for r in rows.iter().skip(1) {
         let m = &r.result.metrics;
-        eprintln!("{}: max |e1| over the last third {:.3e} rad", r.name, m.max_e1);
+        eprintln!(
+            "{}: max |e1| over the last third {:.3e} rad",
+            r.name, m.max_e1
+        );
         assert!(m.max_e1 < 2e-2, "{} does not track: {}", r.name, m.max_e1);
     }
 }

@@ -13,7 +13,11 @@ fn scenario() -> Scenario {
 
 #[test]
 fn seven_dof_arm_tracks_on_the_urdf_plant_within_its_bound() {
-    let r = scenario().build(Path::new(".")).unwrap().run(&mut |_| {}).unwrap();
+    let r = scenario()
+        .build(Path::new("."))
+        .unwrap()
+        .run(&mut |_| {})
+        .unwrap();
     let m = &r.metrics;
     assert_eq!(m.bound_violations, 0);
     assert!(m.max_u.iter().zip(&m.limit).all(|(u, l)| u <= l));
