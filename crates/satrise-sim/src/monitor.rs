@@ -10,10 +10,12 @@
 //!
 //! `q''` is known in simulation, so `r` is computable. `Sd'` and `Sd''` are central finite
 //! differences in time of the plant's inverse dynamics along the desired trajectory (step
-//! `1e-4` s); `d'`, `d''` are analytic. `P` is integrated by the trapezoid rule between samples.
+//! `1e-4` s); `d'`, `d''` are analytic. `P` is integrated by parts as in the paper's Appendix
+//! (43), so that only continuous functions of `e2` are integrated (trapezoid rule between
+//! samples): the sgn term becomes `beta sum gamma1_i |e2_i|`, exact even when `e2` chatters.
 
 use nalgebra::{DMatrix, DVector, Dyn};
-use satrise_core::math::{ln_cosh, sech2_from_tanh, sgn};
+use satrise_core::math::{ln_cosh, sech2_from_tanh};
 use satrise_core::{Bounds, ConditionReport, Gains, State, check_conditions};
 
 use crate::bounds::NdEvaluator;
@@ -100,6 +102,7 @@ pub struct LyapunovMonitor<W> {
     nd: NdEvaluator<W>,
     m: DMatrix<f64>,
     last_pdot: Option<f64>,
+    p_integral: f64,
     last_clamped: bool,
     p: f64,
     m_lower: f64,
@@ -133,6 +136,7 @@ impl<W> LyapunovMonitor<W> {
             nd: NdEvaluator::new(n, plant.workspace()),
             m: DMatrix::zeros(n, n),
             last_pdot: None,
+            p_integral: 0.0,
             last_clamped: false,
             p: 0.0,
             m_lower: f64::INFINITY,
@@ -181,7 +185,14 @@ impl<W> LyapunovMonitor<W> {
         let r = self.nd.reference();
         let mut sum_lc = 0.0;
         let mut s_sq = 0.0;
-        let mut pdot = 0.0;
+        // P by parts (the Appendix's (43)): with r = e2' + a2 Tanh(e2) + a3 e2 and
+        // sgn(e2_i) e2_i' = d|e2_i|/dt,
+        //   P(t) = beta sum g_i |e2_i(t)| - e2(t)' Nd(t)
+        //        + int_0^t [beta sum g_i (a2 |tanh e2_i| + a3 |e2_i|) + e2' Nd' - (a2 Tanh(e2) + a3 e2)' Nd].
+        // Every integrand is continuous in e2: no sgn and no r, so sampling a chattering e2
+        // integrates exactly what (29) means in Filippov's sense.
+        let mut boundary = 0.0;
+        let mut integrand = 0.0;
         for i in 0..q.len() {
             let at = |v: &DVector<f64>| v.get(i).copied().unwrap_or(0.0);
             let e1 = at(&r.q) - at(q);
@@ -196,7 +207,11 @@ impl<W> LyapunovMonitor<W> {
             let ri = e2d + a2 * e2.tanh() + a3 * e2;
             sum_lc += ln_cosh(e1) + ln_cosh(e2) + 0.5 * e2 * e2;
             s_sq += s * s;
-            pdot -= ri * (at(&self.nd.nd) - beta * gi * sgn(e2));
+            let nd = at(&self.nd.nd);
+            let nd_dot = at(&self.nd.nd_dot);
+            boundary += beta * gi * e2.abs() - e2 * nd;
+            integrand += beta * gi * (a2 * e2.tanh().abs() + a3 * e2.abs()) + e2 * nd_dot
+                - (a2 * e2.tanh() + a3 * e2) * nd;
             if let (Some(x), Some(y), Some(z)) =
                 (self.e1.get_mut(i), self.e2.get_mut(i), self.r.get_mut(i))
             {
@@ -215,23 +230,12 @@ impl<W> LyapunovMonitor<W> {
         let rmr = self.r.dot(&self.mr);
         let min_eig = self.m.clone().symmetric_eigenvalues().min();
         self.m_lower = self.m_lower.min(min_eig);
-        match self.last_pdot {
-            None => {
-                // P(0) = beta sum gamma1_i |e2_i(0)| - e2(0)' Nd(0).
-                self.p = self
-                    .e2
-                    .iter()
-                    .zip(g.gamma1().iter())
-                    .map(|(e, gi)| beta * gi * e.abs())
-                    .sum::<f64>()
-                    - self.e2.dot(&self.nd.nd);
-            }
-            Some(prev) => {
-                let dt = t - self.report.t.last().copied().unwrap_or(t);
-                self.p += 0.5 * (prev + pdot) * dt;
-            }
+        if let Some(prev) = self.last_pdot {
+            let dt = t - self.report.t.last().copied().unwrap_or(t);
+            self.p_integral += 0.5 * (prev + integrand) * dt;
         }
-        self.last_pdot = Some(pdot);
+        self.last_pdot = Some(integrand);
+        self.p = boundary + self.p_integral;
         let v = sum_lc + 0.5 * rmr + 0.5 * s_sq + self.p;
         let clamped = state.w.iter().any(|w| w.abs() >= 1.0);
         let rep = &mut self.report;
