@@ -37,6 +37,13 @@ pub trait Disturbance {
     /// Writes `d(t)`, `d'(t)`, `d''(t)` into `out` (vectors of length [`Disturbance::dof`]).
     /// `t` in s. Allocates nothing.
     fn eval(&self, t: f64, out: &mut DisturbanceSample);
+
+    /// Writes only `d(t)` into `d` (length [`Disturbance::dof`]), the cheap call for a
+    /// plant's right-hand side. The default evaluates all derivatives into `scratch`.
+    fn value(&self, t: f64, scratch: &mut DisturbanceSample, d: &mut DVector<f64>) {
+        self.eval(t, scratch);
+        d.copy_from(&scratch.d);
+    }
 }
 
 /// One C-infinity disturbance component (values in N m, times in s).
@@ -238,6 +245,10 @@ impl JointDisturbance {
 impl Disturbance for JointDisturbance {
     fn dof(&self) -> usize {
         self.joints.len()
+    }
+
+    fn value(&self, t: f64, _scratch: &mut DisturbanceSample, d: &mut DVector<f64>) {
+        JointDisturbance::value(self, t, d);
     }
 
     fn eval(&self, t: f64, out: &mut DisturbanceSample) {

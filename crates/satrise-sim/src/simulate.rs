@@ -293,9 +293,8 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
         p: &mut Point<P::Workspace, Mo::Workspace>,
         t: f64,
     ) -> Result<(), SimError> {
-        self.disturbance.eval(t, &mut p.dist);
-        p.net.copy_from(&p.tau);
-        p.net -= &p.dist.d;
+        self.disturbance.value(t, &mut p.dist, &mut p.net);
+        p.net.zip_apply(&p.tau, |n, tau| *n = tau - *n);
         if self
             .plant
             .forward_dynamics(&mut p.plant_ws, &p.q, &p.qdot, &p.net, &mut p.qddot)
@@ -583,9 +582,8 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
                 #[allow(clippy::cast_precision_loss)]
                 let tj = t + j as f64 * h;
                 if let Some(engine) = external.as_deref_mut() {
-                    self.disturbance.eval(tj, &mut stage.dist);
-                    stage.net.copy_from(&stage.tau);
-                    stage.net -= &stage.dist.d;
+                    self.disturbance.value(tj, &mut stage.dist, &mut stage.net);
+                    stage.net.zip_apply(&stage.tau, |n, tau| *n = tau - *n);
                     engine.step(&stage.net, h).map_err(|_| SimError::Diverged {
                         t: tj,
                         signal: "external plant state",
