@@ -4,7 +4,7 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, RealField};
 
 use crate::error::{Condition, GainError, Param};
-use crate::gains::Gains;
+use crate::gains::{Gains, check_gain};
 
 /// Bounds on the plant and the desired trajectory that the conditions need.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -93,16 +93,6 @@ impl<T: RealField + Copy> ConditionReport<T> {
     }
 }
 
-fn positive<T: RealField + Copy>(v: T, param: Param) -> Result<T, GainError> {
-    if !v.is_finite() {
-        Err(GainError::NonFinite { param })
-    } else if v <= T::zero() {
-        Err(GainError::OutOfRange { param })
-    } else {
-        Ok(v)
-    }
-}
-
 /// Evaluates (23)-(26) for `gains`, the plant/trajectory `bounds`, the free constant
 /// `zeta > 0` of (24), and the split of (23): `gamma_a = gamma_a_fraction * m_lower *
 /// gamma1`, `gamma_b = m_lower * gamma1 - gamma_a`.
@@ -130,8 +120,8 @@ where
     DefaultAllocator: Allocator<D>,
 {
     bounds.validate()?;
-    let zeta = positive(zeta, Param::Zeta)?;
-    let frac = positive(gamma_a_fraction, Param::GammaAFraction)?;
+    let zeta = check_gain(zeta, Param::Zeta)?;
+    let frac = check_gain(gamma_a_fraction, Param::GammaAFraction)?;
     if frac >= T::one() {
         return Err(GainError::OutOfRange {
             param: Param::GammaAFraction,

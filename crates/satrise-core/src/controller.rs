@@ -1,11 +1,12 @@
 //! The saturated RISE controller as an explicit state machine.
 
 use nalgebra::allocator::Allocator;
-use nalgebra::{Const, DefaultAllocator, Dim, OMatrix, OVector, RealField};
+use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, RealField};
 
 use crate::error::{Error, Input};
 use crate::gains::Gains;
 use crate::law::{self, Law, Sample, Signals, State};
+use crate::lifecycle::Latch;
 use crate::math::{atanh_clamped, clamp_unit};
 use crate::spd::check_spd;
 
@@ -42,10 +43,8 @@ where
     law: Law,
     state: State<T, D>,
     signals: Signals<T, D>,
-    zero: OVector<T, D>,
     work: OMatrix<T, D, D>,
-    mode: Mode,
-    fault: Option<Error>,
+    latch: Latch<T, D>,
 }
 
 impl<T: RealField + Copy, D: Dim> SatRise<T, D>
@@ -70,12 +69,10 @@ where
         Self {
             state: State::zeros_generic(dim),
             signals: Signals::zeros_generic(dim),
-            zero: OVector::zeros_generic(dim, Const::<1>),
             work: OMatrix::zeros_generic(dim, dim),
+            latch: Latch::new(dim),
             gains,
             law,
-            mode: Mode::Idle,
-            fault: None,
         }
     }
 
@@ -117,21 +114,16 @@ where
         dt: T,
         check_m: bool,
     ) -> Result<&Signals<T, D>, Error> {
-        if self.mode == Mode::Faulted {
-            return Err(Error::Faulted);
-        }
-        if let Err(e) = self.evaluate_checked(None, sample, Some(dt), check_m) {
-            self.mode = Mode::Faulted;
-            self.fault = Some(e);
-            return Err(e);
-        }
+        self.latch.guard()?;
+        let checked = self.evaluate_checked(None, sample, Some(dt), check_m);
+        self.latch.latch(checked)?;
         let State { w, s } = &mut self.state;
         w.zip_apply(&self.signals.h, |w, h| *w = clamp_unit(*w + dt * h));
         s.zip_apply(&self.signals.s_dot, |s, sd| *s = clamp_unit(*s + dt * sd));
         self.signals
             .u
             .zip_zip_apply(self.gains.gamma1(), w, |u, g, w| *u = g * w);
-        self.mode = Mode::Running;
+        self.latch.running();
         Ok(&self.signals)
     }
 
@@ -145,12 +137,7 @@ where
         let n = self.gains.dof();
         law::validate(sample, n)?;
         if let Some(dt) = dt {
-            if !dt.is_finite() {
-                return Err(Error::NonFinite { input: Input::Dt });
-            }
-            if dt <= T::zero() {
-                return Err(Error::NonPositiveTimeStep);
-            }
+            law::check_dt(dt)?;
         }
         if check_m {
             check_spd(sample.m, &mut self.work)?;
@@ -175,9 +162,7 @@ where
         sample: &Sample<'_, T, D>,
         out: &mut State<T, D>,
     ) -> Result<&Signals<T, D>, Error> {
-        if self.mode == Mode::Faulted {
-            return Err(Error::Faulted);
-        }
+        self.latch.guard()?;
         let n = self.gains.dof();
         law::validate_state(state, n)?;
         for got in [out.w.nrows(), out.s.nrows()] {
@@ -201,9 +186,7 @@ where
     /// [`Error::Faulted`] while faulted; [`Error::NonFinite`] or [`Error::DimensionMismatch`]
     /// with [`Input::State`] (the state is then unchanged).
     pub fn set_state(&mut self, state: &State<T, D>) -> Result<(), Error> {
-        if self.mode == Mode::Faulted {
-            return Err(Error::Faulted);
-        }
+        self.latch.guard()?;
         law::validate_state(state, self.gains.dof())?;
         self.state.w.copy_from(&state.w);
         self.state.s.copy_from(&state.s);
@@ -212,7 +195,7 @@ where
         self.signals
             .u
             .zip_zip_apply(self.gains.gamma1(), w, |u, g, w| *u = g * w);
-        self.mode = Mode::Running;
+        self.latch.running();
         Ok(())
     }
 
@@ -221,28 +204,23 @@ where
         self.state.w.fill(T::zero());
         self.state.s.fill(T::zero());
         self.signals.u.fill(T::zero());
-        self.mode = Mode::Idle;
-        self.fault = None;
+        self.latch.reset();
     }
 
     /// The torque to apply now: the last update's `u` while running, zero when idle or
     /// faulted (the safe output).
     pub fn torque(&self) -> &OVector<T, D> {
-        if self.mode == Mode::Running {
-            &self.signals.u
-        } else {
-            &self.zero
-        }
+        self.latch.torque(&self.signals.u)
     }
 
     /// The current mode.
     pub fn mode(&self) -> Mode {
-        self.mode
+        self.latch.mode()
     }
 
     /// The error that faulted the controller, if faulted.
     pub fn fault(&self) -> Option<Error> {
-        self.fault
+        self.latch.fault()
     }
 
     /// The state `(w, s) = (Tanh(v), Tanh(ef))`.

@@ -5,7 +5,7 @@ use nalgebra::{DefaultAllocator, Dim, OVector, RealField};
 
 use crate::conditions::{Bounds, ConditionReport, check_conditions};
 use crate::error::{Condition, GainError, Param};
-use crate::gains::Gains;
+use crate::gains::{Gains, check_gain, check_gains};
 
 /// What the designer is given besides the torque limits. Any gain left `None` is chosen;
 /// a gain fixed by the caller is kept and checked.
@@ -65,18 +65,8 @@ where
     pub report: ConditionReport<T>,
 }
 
-fn finite_positive<T: RealField + Copy>(v: T, param: Param) -> Result<T, GainError> {
-    if !v.is_finite() {
-        Err(GainError::NonFinite { param })
-    } else if v <= T::zero() {
-        Err(GainError::OutOfRange { param })
-    } else {
-        Ok(v)
-    }
-}
-
 fn opt<T: RealField + Copy>(v: Option<T>, param: Param) -> Result<Option<T>, GainError> {
-    v.map(|x| finite_positive(x, param)).transpose()
+    v.map(|x| check_gain(x, param)).transpose()
 }
 
 /// Designs gains for the torque limits `gamma1` (one per joint, `|u_i| <= gamma1_i`).
@@ -108,23 +98,14 @@ where
     DefaultAllocator: Allocator<D>,
 {
     spec.bounds.validate()?;
-    if gamma1.is_empty() {
-        return Err(GainError::DimensionMismatch {
-            param: Param::Gamma1,
-            expected: 1,
-            got: 0,
-        });
-    }
-    for &g in gamma1.iter() {
-        finite_positive(g, Param::Gamma1)?;
-    }
-    let margin = finite_positive(spec.margin, Param::Margin)?;
+    check_gains(&gamma1, gamma1.len(), Param::Gamma1)?;
+    let margin = check_gain(spec.margin, Param::Margin)?;
     if margin <= T::one() {
         return Err(GainError::OutOfRange {
             param: Param::Margin,
         });
     }
-    let frac = finite_positive(spec.gamma_a_fraction, Param::GammaAFraction)?;
+    let frac = check_gain(spec.gamma_a_fraction, Param::GammaAFraction)?;
     if frac >= T::one() {
         return Err(GainError::OutOfRange {
             param: Param::GammaAFraction,

@@ -25,7 +25,8 @@ where
     beta: T,
 }
 
-fn check<T: RealField + Copy>(value: T, param: Param) -> Result<T, GainError> {
+/// A scalar gain or design parameter: finite and `> 0`.
+pub(crate) fn check_gain<T: RealField + Copy>(value: T, param: Param) -> Result<T, GainError> {
     if !value.is_finite() {
         Err(GainError::NonFinite { param })
     } else if value <= T::zero() {
@@ -33,6 +34,28 @@ fn check<T: RealField + Copy>(value: T, param: Param) -> Result<T, GainError> {
     } else {
         Ok(value)
     }
+}
+
+/// A per-joint gain vector: `expected` entries (at least one), each finite and `> 0`.
+pub(crate) fn check_gains<T: RealField + Copy, D: Dim>(
+    v: &OVector<T, D>,
+    expected: usize,
+    param: Param,
+) -> Result<(), GainError>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    if v.len() != expected || expected == 0 {
+        return Err(GainError::DimensionMismatch {
+            param,
+            expected: expected.max(1),
+            got: v.len(),
+        });
+    }
+    for &x in v.iter() {
+        check_gain(x, param)?;
+    }
+    Ok(())
 }
 
 impl<T: RealField + Copy, D: Dim> Gains<T, D>
@@ -68,21 +91,12 @@ where
         gamma2: T,
         beta: T,
     ) -> Result<Self, GainError> {
-        let alpha1 = check(alpha1, Param::Alpha1)?;
-        let alpha2 = check(alpha2, Param::Alpha2)?;
-        let alpha3 = check(alpha3, Param::Alpha3)?;
-        if gamma1.is_empty() {
-            return Err(GainError::DimensionMismatch {
-                param: Param::Gamma1,
-                expected: 1,
-                got: 0,
-            });
-        }
-        for &g in gamma1.iter() {
-            check(g, Param::Gamma1)?;
-        }
-        let gamma2 = check(gamma2, Param::Gamma2)?;
-        let beta = check(beta, Param::Beta)?;
+        let alpha1 = check_gain(alpha1, Param::Alpha1)?;
+        let alpha2 = check_gain(alpha2, Param::Alpha2)?;
+        let alpha3 = check_gain(alpha3, Param::Alpha3)?;
+        check_gains(&gamma1, gamma1.len(), Param::Gamma1)?;
+        let gamma2 = check_gain(gamma2, Param::Gamma2)?;
+        let beta = check_gain(beta, Param::Beta)?;
         Ok(Self {
             alpha1,
             alpha2,

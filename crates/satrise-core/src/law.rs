@@ -147,7 +147,8 @@ where
     }
 }
 
-fn check_vector<T: RealField + Copy, D: Dim>(
+/// Size and finiteness of one vector input.
+pub(crate) fn check_vector<T: RealField + Copy, D: Dim>(
     v: &OVector<T, D>,
     n: usize,
     input: Input,
@@ -162,14 +163,15 @@ where
             got: v.nrows(),
         });
     }
-    if v.iter().all(|x: &T| x.is_finite()) {
+    if all_finite(v) {
         Ok(())
     } else {
         Err(Error::NonFinite { input })
     }
 }
 
-fn check_matrix<T: RealField + Copy, D: Dim>(
+/// Size and finiteness of one square matrix input.
+pub(crate) fn check_matrix<T: RealField + Copy, D: Dim>(
     m: &OMatrix<T, D, D>,
     n: usize,
     input: Input,
@@ -227,7 +229,19 @@ where
     check_vector(&state.s, n, Input::State)
 }
 
-fn all_finite<T: RealField + Copy, D: Dim>(v: &OVector<T, D>) -> bool
+/// `dt` finite and positive.
+pub(crate) fn check_dt<T: RealField + Copy>(dt: T) -> Result<(), Error> {
+    if !dt.is_finite() {
+        Err(Error::NonFinite { input: Input::Dt })
+    } else if dt <= T::zero() {
+        Err(Error::NonPositiveTimeStep)
+    } else {
+        Ok(())
+    }
+}
+
+/// Whether every entry is finite.
+pub(crate) fn all_finite<T: RealField + Copy, D: Dim>(v: &OVector<T, D>) -> bool
 where
     DefaultAllocator: Allocator<D>,
 {

@@ -85,6 +85,7 @@ pub mod design;
 pub mod error;
 pub mod gains;
 pub mod law;
+mod lifecycle;
 pub mod math;
 pub mod spd;
 

@@ -14,12 +14,12 @@ use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DefaultAllocator, Dim, OVector, RealField};
 
 use super::pd::PdGains;
-use super::sample::{
-    BaselineSample, all_finite, check_dt, check_gains, check_matrix, check_tracking, check_vector,
-    clamp_into,
-};
+use super::sample::{BaselineSample, check_tracking, clamp_into, tracking_errors};
 use crate::controller::Mode;
 use crate::error::{Error, GainError, Input, Param, Signal};
+use crate::gains::check_gains;
+use crate::law::{all_finite, check_dt, check_matrix, check_vector};
+use crate::lifecycle::Latch;
 
 /// Every signal of one computed-torque update, for logging. The terms add up as
 /// `u_commanded = inertial + bias`, and `u = clamp(u_commanded)`.
@@ -77,9 +77,7 @@ where
     gains: PdGains<T, D>,
     limit: OVector<T, D>,
     signals: ComputedTorqueSignals<T, D>,
-    zero: OVector<T, D>,
-    mode: Mode,
-    fault: Option<Error>,
+    latch: Latch<T, D>,
 }
 
 impl<T: RealField + Copy, D: Dim> ComputedTorque<T, D>
@@ -118,9 +116,7 @@ where
             gains,
             limit,
             signals: ComputedTorqueSignals::zeros_generic(dim),
-            zero: OVector::zeros_generic(dim, Const::<1>),
-            mode: Mode::Idle,
-            fault: None,
+            latch: Latch::new(dim),
         })
     }
 
@@ -139,15 +135,10 @@ where
         sample: &BaselineSample<'_, T, D>,
         dt: T,
     ) -> Result<&ComputedTorqueSignals<T, D>, Error> {
-        if self.mode == Mode::Faulted {
-            return Err(Error::Faulted);
-        }
-        if let Err(e) = self.step(sample, dt) {
-            self.mode = Mode::Faulted;
-            self.fault = Some(e);
-            return Err(e);
-        }
-        self.mode = Mode::Running;
+        self.latch.guard()?;
+        let stepped = self.step(sample, dt);
+        self.latch.latch(stepped)?;
+        self.latch.running();
         Ok(&self.signals)
     }
 
@@ -159,10 +150,7 @@ where
         check_vector(sample.bias, n, Input::Bias)?;
         check_dt(dt)?;
         let out = &mut self.signals;
-        out.e1
-            .zip_zip_apply(sample.qd, sample.q, |e, qd, q| *e = qd - q);
-        out.e1_dot
-            .zip_zip_apply(sample.qd_dot, sample.q_dot, |e, qd, q| *e = qd - q);
+        tracking_errors(sample, &mut out.e1, &mut out.e1_dot);
         for ((((a, &qdd), &e), &ed), (&kp, &kd)) in out
             .acceleration
             .iter_mut()
@@ -191,28 +179,23 @@ where
     pub fn reset(&mut self) {
         self.signals.u.fill(T::zero());
         self.signals.u_commanded.fill(T::zero());
-        self.mode = Mode::Idle;
-        self.fault = None;
+        self.latch.reset();
     }
 
     /// The torque to apply now: the last update's applied (clamped) `u` while running, zero
     /// when idle or faulted (the safe output).
     pub fn torque(&self) -> &OVector<T, D> {
-        if self.mode == Mode::Running {
-            &self.signals.u
-        } else {
-            &self.zero
-        }
+        self.latch.torque(&self.signals.u)
     }
 
     /// The current mode.
     pub fn mode(&self) -> Mode {
-        self.mode
+        self.latch.mode()
     }
 
     /// The error that faulted the controller, if faulted.
     pub fn fault(&self) -> Option<Error> {
-        self.fault
+        self.latch.fault()
     }
 
     /// The signals of the last successful update (unspecified after an error).

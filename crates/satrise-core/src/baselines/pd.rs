@@ -28,11 +28,12 @@
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DefaultAllocator, Dim, OVector, RealField};
 
-use super::sample::{
-    BaselineSample, all_finite, check_dt, check_gains, check_tracking, check_vector, clamp_into,
-};
+use super::sample::{BaselineSample, check_tracking, clamp_into, tracking_errors};
 use crate::controller::Mode;
 use crate::error::{Error, GainError, Input, Param, Signal};
+use crate::gains::check_gains;
+use crate::law::{all_finite, check_dt, check_vector};
+use crate::lifecycle::Latch;
 
 /// Per-joint proportional and derivative gains `Kp`, `Kd` (each finite and `> 0`), shared by
 /// the PD and computed-torque baselines.
@@ -141,16 +142,6 @@ where
         }
     }
 
-    fn errors(&mut self, sample: &BaselineSample<'_, T, D>)
-    where
-        DefaultAllocator: Allocator<D, D>,
-    {
-        self.e1
-            .zip_zip_apply(sample.qd, sample.q, |e, qd, q| *e = qd - q);
-        self.e1_dot
-            .zip_zip_apply(sample.qd_dot, sample.q_dot, |e, qd, q| *e = qd - q);
-    }
-
     fn finish(&mut self, limit: &OVector<T, D>) -> Result<(), Error> {
         for (((u, &p), &d), &m) in self
             .u_commanded
@@ -185,9 +176,7 @@ where
     gains: PdGains<T, D>,
     limit: OVector<T, D>,
     signals: PdSignals<T, D>,
-    zero: OVector<T, D>,
-    mode: Mode,
-    fault: Option<Error>,
+    latch: Latch<T, D>,
 }
 
 impl<T: RealField + Copy, D: Dim> PdFeedforward<T, D>
@@ -225,9 +214,7 @@ where
             gains,
             limit,
             signals: PdSignals::zeros_generic(dim),
-            zero: OVector::zeros_generic(dim, Const::<1>),
-            mode: Mode::Idle,
-            fault: None,
+            latch: Latch::new(dim),
         })
     }
 
@@ -246,15 +233,10 @@ where
         sample: &BaselineSample<'_, T, D>,
         dt: T,
     ) -> Result<&PdSignals<T, D>, Error> {
-        if self.mode == Mode::Faulted {
-            return Err(Error::Faulted);
-        }
-        if let Err(e) = self.step(sample, dt) {
-            self.mode = Mode::Faulted;
-            self.fault = Some(e);
-            return Err(e);
-        }
-        self.mode = Mode::Running;
+        self.latch.guard()?;
+        let stepped = self.step(sample, dt);
+        self.latch.latch(stepped)?;
+        self.latch.running();
         Ok(&self.signals)
     }
 
@@ -264,7 +246,7 @@ where
         check_vector(sample.feedforward, n, Input::Feedforward)?;
         check_dt(dt)?;
         let out = &mut self.signals;
-        out.errors(sample);
+        tracking_errors(sample, &mut out.e1, &mut out.e1_dot);
         out.proportional
             .zip_zip_apply(self.gains.kp(), &out.e1, |p, k, e| *p = k * e);
         out.derivative
@@ -277,28 +259,23 @@ where
     pub fn reset(&mut self) {
         self.signals.u.fill(T::zero());
         self.signals.u_commanded.fill(T::zero());
-        self.mode = Mode::Idle;
-        self.fault = None;
+        self.latch.reset();
     }
 
     /// The torque to apply now: the last update's applied (clamped) `u` while running, zero
     /// when idle or faulted (the safe output).
     pub fn torque(&self) -> &OVector<T, D> {
-        if self.mode == Mode::Running {
-            &self.signals.u
-        } else {
-            &self.zero
-        }
+        self.latch.torque(&self.signals.u)
     }
 
     /// The current mode.
     pub fn mode(&self) -> Mode {
-        self.mode
+        self.latch.mode()
     }
 
     /// The error that faulted the controller, if faulted.
     pub fn fault(&self) -> Option<Error> {
-        self.fault
+        self.latch.fault()
     }
 
     /// The signals of the last successful update (unspecified after an error).
@@ -339,9 +316,7 @@ where
     s_d: OVector<T, D>,
     limit: OVector<T, D>,
     signals: PdSignals<T, D>,
-    zero: OVector<T, D>,
-    mode: Mode,
-    fault: Option<Error>,
+    latch: Latch<T, D>,
 }
 
 impl<T: RealField + Copy, D: Dim> SaturatedPd<T, D>
@@ -392,9 +367,7 @@ where
             s_d,
             limit,
             signals: PdSignals::zeros_generic(dim),
-            zero: OVector::zeros_generic(dim, Const::<1>),
-            mode: Mode::Idle,
-            fault: None,
+            latch: Latch::new(dim),
         })
     }
 
@@ -411,15 +384,10 @@ where
         sample: &BaselineSample<'_, T, D>,
         dt: T,
     ) -> Result<&PdSignals<T, D>, Error> {
-        if self.mode == Mode::Faulted {
-            return Err(Error::Faulted);
-        }
-        if let Err(e) = self.step(sample, dt) {
-            self.mode = Mode::Faulted;
-            self.fault = Some(e);
-            return Err(e);
-        }
-        self.mode = Mode::Running;
+        self.latch.guard()?;
+        let stepped = self.step(sample, dt);
+        self.latch.latch(stepped)?;
+        self.latch.running();
         Ok(&self.signals)
     }
 
@@ -429,7 +397,7 @@ where
         check_vector(sample.gravity, n, Input::Gravity)?;
         check_dt(dt)?;
         let out = &mut self.signals;
-        out.errors(sample);
+        tracking_errors(sample, &mut out.e1, &mut out.e1_dot);
         // s tanh(k e / s): tanh of an overflowed argument is +-1, so this term stays finite.
         let bounded = |y: &mut T, (k, s): (T, T), e: T| *y = s * (k * e / s).tanh();
         for ((y, (&k, &s)), &e) in out
@@ -456,28 +424,23 @@ where
     pub fn reset(&mut self) {
         self.signals.u.fill(T::zero());
         self.signals.u_commanded.fill(T::zero());
-        self.mode = Mode::Idle;
-        self.fault = None;
+        self.latch.reset();
     }
 
     /// The torque to apply now: the last update's applied (clamped) `u` while running, zero
     /// when idle or faulted (the safe output).
     pub fn torque(&self) -> &OVector<T, D> {
-        if self.mode == Mode::Running {
-            &self.signals.u
-        } else {
-            &self.zero
-        }
+        self.latch.torque(&self.signals.u)
     }
 
     /// The current mode.
     pub fn mode(&self) -> Mode {
-        self.mode
+        self.latch.mode()
     }
 
     /// The error that faulted the controller, if faulted.
     pub fn fault(&self) -> Option<Error> {
-        self.fault
+        self.latch.fault()
     }
 
     /// The signals of the last successful update (unspecified after an error).

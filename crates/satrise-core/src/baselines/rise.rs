@@ -14,11 +14,12 @@
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DefaultAllocator, Dim, OVector, RealField};
 
-use super::sample::{
-    BaselineSample, all_finite, check_dt, check_gain, check_gains, check_tracking, clamp_abs,
-};
+use super::sample::{BaselineSample, check_tracking, clamp_abs, tracking_errors};
 use crate::controller::Mode;
 use crate::error::{Error, GainError, Param, Signal};
+use crate::gains::{check_gain, check_gains};
+use crate::law::{all_finite, check_dt};
+use crate::lifecycle::Latch;
 use crate::math::sgn;
 
 /// The gains of the RISE baseline, validated at construction (each finite and `> 0`).
@@ -168,9 +169,7 @@ where
     integral: OVector<T, D>,
     e2_initial: OVector<T, D>,
     signals: RiseSignals<T, D>,
-    zero: OVector<T, D>,
-    mode: Mode,
-    fault: Option<Error>,
+    latch: Latch<T, D>,
 }
 
 impl<T: RealField + Copy, D: Dim> Rise<T, D>
@@ -232,9 +231,7 @@ where
             integral: z(),
             e2_initial: z(),
             signals: RiseSignals::zeros_generic(dim),
-            zero: z(),
-            mode: Mode::Idle,
-            fault: None,
+            latch: Latch::new(dim),
         })
     }
 
@@ -256,15 +253,10 @@ where
         sample: &BaselineSample<'_, T, D>,
         dt: T,
     ) -> Result<&RiseSignals<T, D>, Error> {
-        if self.mode == Mode::Faulted {
-            return Err(Error::Faulted);
-        }
-        if let Err(e) = self.step(sample, dt) {
-            self.mode = Mode::Faulted;
-            self.fault = Some(e);
-            return Err(e);
-        }
-        self.mode = Mode::Running;
+        self.latch.guard()?;
+        let stepped = self.step(sample, dt);
+        self.latch.latch(stepped)?;
+        self.latch.running();
         Ok(&self.signals)
     }
 
@@ -278,16 +270,13 @@ where
         let k = self.gains.ks + T::one();
         let out = &mut self.signals;
 
-        out.e1
-            .zip_zip_apply(sample.qd, sample.q, |e, qd, q| *e = qd - q);
-        out.e1_dot
-            .zip_zip_apply(sample.qd_dot, sample.q_dot, |e, qd, q| *e = qd - q);
+        tracking_errors(sample, &mut out.e1, &mut out.e1_dot);
         out.e2
             .zip_zip_apply(&out.e1_dot, &out.e1, |e2, ed, e| *e2 = ed + a1 * e);
         if !all_finite(&out.e2) {
             return Err(Error::Overflow { signal: Signal::E2 });
         }
-        if self.mode == Mode::Idle {
+        if self.latch.mode() == Mode::Idle {
             out.e2_initial.copy_from(&out.e2);
         } else {
             out.e2_initial.copy_from(&self.e2_initial);
@@ -349,7 +338,7 @@ where
         }
         // Every check passed: commit the state.
         self.integral.zip_apply(&out.integrand, |i, r| *i += dt * r);
-        if self.mode == Mode::Idle {
+        if self.latch.mode() == Mode::Idle {
             self.e2_initial.copy_from(&out.e2);
         }
         Ok(())
@@ -362,28 +351,23 @@ where
         self.e2_initial.fill(T::zero());
         self.signals.u.fill(T::zero());
         self.signals.u_commanded.fill(T::zero());
-        self.mode = Mode::Idle;
-        self.fault = None;
+        self.latch.reset();
     }
 
     /// The torque to apply now: the last update's applied (clamped) `u` while running, zero
     /// when idle or faulted (the safe output).
     pub fn torque(&self) -> &OVector<T, D> {
-        if self.mode == Mode::Running {
-            &self.signals.u
-        } else {
-            &self.zero
-        }
+        self.latch.torque(&self.signals.u)
     }
 
     /// The current mode.
     pub fn mode(&self) -> Mode {
-        self.mode
+        self.latch.mode()
     }
 
     /// The error that faulted the controller, if faulted.
     pub fn fault(&self) -> Option<Error> {
-        self.fault
+        self.latch.fault()
     }
 
     /// The integral `I_{k+1}` that the next update will use.
@@ -418,6 +402,6 @@ where
 
     /// Number of joints.
     pub fn dof(&self) -> usize {
-        self.zero.len()
+        self.integral.len()
     }
 }

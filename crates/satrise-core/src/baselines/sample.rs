@@ -1,9 +1,12 @@
-//! The input shared by the baseline controllers, and the checks and helpers they share.
+//! The input shared by the baseline controllers, and the checks and helpers they share
+//! (the size, finiteness and gain checks themselves live in [`crate::law`] and
+//! [`crate::gains`], shared with [`SatRise`](crate::SatRise)).
 
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, RealField};
 
-use crate::error::{Error, GainError, Input, Param};
+use crate::error::{Error, Input};
+use crate::law::check_vector;
 
 /// One sample of measurements, references and model terms for the baseline controllers.
 ///
@@ -53,53 +56,6 @@ where
     pub feedforward: &'a OVector<T, D>,
 }
 
-/// Size and finiteness of one vector input.
-pub(crate) fn check_vector<T: RealField + Copy, D: Dim>(
-    v: &OVector<T, D>,
-    n: usize,
-    input: Input,
-) -> Result<(), Error>
-where
-    DefaultAllocator: Allocator<D>,
-{
-    if v.nrows() != n {
-        return Err(Error::DimensionMismatch {
-            input,
-            expected: n,
-            got: v.nrows(),
-        });
-    }
-    if all_finite(v) {
-        Ok(())
-    } else {
-        Err(Error::NonFinite { input })
-    }
-}
-
-/// Size and finiteness of one square matrix input.
-pub(crate) fn check_matrix<T: RealField + Copy, D: Dim>(
-    m: &OMatrix<T, D, D>,
-    n: usize,
-    input: Input,
-) -> Result<(), Error>
-where
-    DefaultAllocator: Allocator<D, D>,
-{
-    if m.nrows() != n || m.ncols() != n {
-        let got = if m.nrows() == n { m.ncols() } else { m.nrows() };
-        return Err(Error::DimensionMismatch {
-            input,
-            expected: n,
-            got,
-        });
-    }
-    if m.iter().all(|x: &T| x.is_finite()) {
-        Ok(())
-    } else {
-        Err(Error::NonFinite { input })
-    }
-}
-
 /// The inputs every baseline reads, in the order q, q', qd, qd'.
 pub(crate) fn check_tracking<T: RealField + Copy, D: Dim>(
     sample: &BaselineSample<'_, T, D>,
@@ -112,58 +68,6 @@ where
     check_vector(sample.q_dot, n, Input::QDot)?;
     check_vector(sample.qd, n, Input::Qd)?;
     check_vector(sample.qd_dot, n, Input::QdDot)
-}
-
-/// `dt` finite and positive.
-pub(crate) fn check_dt<T: RealField + Copy>(dt: T) -> Result<(), Error> {
-    if !dt.is_finite() {
-        Err(Error::NonFinite { input: Input::Dt })
-    } else if dt <= T::zero() {
-        Err(Error::NonPositiveTimeStep)
-    } else {
-        Ok(())
-    }
-}
-
-/// Whether every entry is finite.
-pub(crate) fn all_finite<T: RealField + Copy, D: Dim>(v: &OVector<T, D>) -> bool
-where
-    DefaultAllocator: Allocator<D>,
-{
-    v.iter().all(|x: &T| x.is_finite())
-}
-
-/// A scalar gain: finite and `> 0`.
-pub(crate) fn check_gain<T: RealField + Copy>(value: T, param: Param) -> Result<T, GainError> {
-    if !value.is_finite() {
-        Err(GainError::NonFinite { param })
-    } else if value <= T::zero() {
-        Err(GainError::OutOfRange { param })
-    } else {
-        Ok(value)
-    }
-}
-
-/// A per-joint gain vector: `expected` entries (at least one), each finite and `> 0`.
-pub(crate) fn check_gains<T: RealField + Copy, D: Dim>(
-    v: &OVector<T, D>,
-    expected: usize,
-    param: Param,
-) -> Result<(), GainError>
-where
-    DefaultAllocator: Allocator<D>,
-{
-    if v.len() != expected || expected == 0 {
-        return Err(GainError::DimensionMismatch {
-            param,
-            expected: expected.max(1),
-            got: v.len(),
-        });
-    }
-    for &x in v.iter() {
-        check_gain(x, param)?;
-    }
-    Ok(())
 }
 
 /// `u = clamp(u_commanded, -limit, limit)` entry by entry. Total for finite inputs;
@@ -187,4 +91,16 @@ pub(crate) fn clamp_abs<T: RealField + Copy>(x: T, l: T) -> T {
     } else {
         x
     }
+}
+
+/// The tracking errors `e1 = qd - q` and `e1' = qd' - q'`.
+pub(crate) fn tracking_errors<T: RealField + Copy, D: Dim>(
+    sample: &BaselineSample<'_, T, D>,
+    e1: &mut OVector<T, D>,
+    e1_dot: &mut OVector<T, D>,
+) where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    e1.zip_zip_apply(sample.qd, sample.q, |e, qd, q| *e = qd - q);
+    e1_dot.zip_zip_apply(sample.qd_dot, sample.q_dot, |e, qd, q| *e = qd - q);
 }
