@@ -1,0 +1,410 @@
+//! `Gains`, `check_conditions` and `design_gains`.
+
+use std::fmt::Write as _;
+
+use nalgebra::{DVector, Dyn};
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyList;
+use satrise_core::{
+    Bounds, Check, Condition, ConditionReport as CoreReport, DesignSpec, Gains as CoreGains,
+};
+
+use crate::convert;
+use crate::errors;
+
+/// Validated controller gains (eqs. 7-9, 14-15). Immutable.
+#[pyclass(module = "satrise._satrise", name = "Gains", frozen, eq)]
+#[derive(Debug, Clone, PartialEq)]
+pub struct Gains {
+    /// The validated gains.
+    pub inner: CoreGains<f64, Dyn>,
+}
+
+fn list_text(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// `gamma1` as a vector: a sequence of bounds, or one number with `dof`.
+fn gamma1_vector(
+    py: Python<'_>,
+    gamma1: &Bound<'_, PyAny>,
+    dof: Option<usize>,
+) -> PyResult<DVector<f64>> {
+    if let Ok(x) = gamma1.extract::<f64>() {
+        return match dof {
+            Some(n) if n >= 1 => Ok(DVector::from_element(n, x)),
+            Some(_) => Err(errors::shape(py, "dof must be >= 1, got 0")),
+            None => Err(errors::shape(
+                py,
+                "gamma1 is one number: pass dof=n for n joints, or one bound per joint",
+            )),
+        };
+    }
+    let v = convert::any_vector(py, gamma1, "gamma1", false)?;
+    match dof {
+        Some(n) if n != v.len() => Err(errors::shape(
+            py,
+            format!("gamma1 must have shape ({n},), got ({},)", v.len()),
+        )),
+        _ => Ok(v),
+    }
+}
+
+#[pymethods]
+impl Gains {
+    /// Gains with one torque bound per joint (`gamma1` a sequence), or one bound for `dof`
+    /// joints (`gamma1` a number). Raises `GainError` for a NaN, infinite, zero or negative
+    /// gain, `ShapeError` for a bad `gamma1` shape.
+    #[new]
+    #[pyo3(signature = (alpha1, alpha2, alpha3, gamma1, gamma2, beta, *, dof=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn py_new(
+        py: Python<'_>,
+        alpha1: f64,
+        alpha2: f64,
+        alpha3: f64,
+        gamma1: &Bound<'_, PyAny>,
+        gamma2: f64,
+        beta: f64,
+        dof: Option<usize>,
+    ) -> PyResult<Self> {
+        let g1 = gamma1_vector(py, gamma1, dof)?;
+        CoreGains::new(alpha1, alpha2, alpha3, g1, gamma2, beta)
+            .map(|inner| Self { inner })
+            .map_err(|e| errors::gain(py, e))
+    }
+
+    /// alpha1 (1/s), eq. (7).
+    #[getter]
+    fn alpha1(&self) -> f64 {
+        self.inner.alpha1()
+    }
+    /// alpha2 (1/s), eq. (8).
+    #[getter]
+    fn alpha2(&self) -> f64 {
+        self.inner.alpha2()
+    }
+    /// alpha3 (1/s), eq. (8).
+    #[getter]
+    fn alpha3(&self) -> f64 {
+        self.inner.alpha3()
+    }
+    /// The per-joint torque bounds gamma1 (N m), eq. (14).
+    #[getter]
+    fn gamma1<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        convert::to_array1(py, self.inner.gamma1())
+    }
+    /// gamma2 (1/s), eq. (9).
+    #[getter]
+    fn gamma2(&self) -> f64 {
+        self.inner.gamma2()
+    }
+    /// beta, eq. (15).
+    #[getter]
+    fn beta(&self) -> f64 {
+        self.inner.beta()
+    }
+    /// Number of joints.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.inner.dof()
+    }
+    /// Whether every joint has the same gamma1 (the case the paper's proof covers).
+    #[getter]
+    fn is_uniform(&self) -> bool {
+        self.inner.is_uniform()
+    }
+
+    pub(crate) fn __repr__(&self) -> String {
+        let g = &self.inner;
+        format!(
+            "Gains(alpha1={:?}, alpha2={:?}, alpha3={:?}, gamma1={}, gamma2={:?}, beta={:?})",
+            g.alpha1(),
+            g.alpha2(),
+            g.alpha3(),
+            list_text(g.gamma1().as_slice()),
+            g.gamma2(),
+            g.beta()
+        )
+    }
+}
+
+/// One sufficient condition `lhs > rhs` of (25)-(26).
+#[pyclass(module = "satrise._satrise", name = "ConditionCheck", frozen)]
+#[derive(Debug, Clone)]
+pub struct ConditionCheck {
+    inner: Check<f64>,
+}
+
+fn condition_name(c: Condition) -> &'static str {
+    match c {
+        Condition::Alpha1 => "alpha1",
+        Condition::Alpha2 => "alpha2",
+        Condition::Alpha3 => "alpha3",
+        Condition::Gamma2 => "gamma2",
+        _ => "beta",
+    }
+}
+
+#[pymethods]
+impl ConditionCheck {
+    /// The condition's name: "alpha1", "alpha2", "alpha3", "gamma2" or "beta".
+    #[getter]
+    fn name(&self) -> &'static str {
+        condition_name(self.inner.condition)
+    }
+    /// The inequality as text, with the paper's equation number.
+    #[getter]
+    fn text(&self) -> &'static str {
+        self.inner.condition.text()
+    }
+    /// Left-hand side.
+    #[getter]
+    fn lhs(&self) -> f64 {
+        self.inner.lhs
+    }
+    /// Right-hand side.
+    #[getter]
+    fn rhs(&self) -> f64 {
+        self.inner.rhs
+    }
+    /// `lhs - rhs` (negative when violated).
+    #[getter]
+    fn margin(&self) -> f64 {
+        self.inner.margin()
+    }
+    /// Whether `lhs > rhs`.
+    #[getter]
+    fn holds(&self) -> bool {
+        self.inner.holds()
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "ConditionCheck({}: {:.6} > {:.6} {})",
+            self.inner.condition.text(),
+            self.inner.lhs,
+            self.inner.rhs,
+            if self.inner.holds() {
+                "holds"
+            } else {
+                "VIOLATED"
+            }
+        )
+    }
+}
+
+/// The outcome of `check_conditions`: the five inequalities of (25)-(26) and lambda (24).
+#[pyclass(module = "satrise._satrise", name = "ConditionReport", frozen)]
+#[derive(Debug, Clone)]
+pub struct ConditionReport {
+    /// The Rust report.
+    pub inner: CoreReport<f64>,
+}
+
+#[pymethods]
+impl ConditionReport {
+    /// The five checks, in the paper's order.
+    #[getter]
+    fn checks(&self) -> Vec<ConditionCheck> {
+        self.inner
+            .checks
+            .iter()
+            .map(|c| ConditionCheck { inner: *c })
+            .collect()
+    }
+    /// lambda of (24): positive when (25) holds.
+    #[getter]
+    fn lambda_(&self) -> f64 {
+        self.inner.lambda
+    }
+    /// gamma_a of (23).
+    #[getter]
+    fn gamma_a(&self) -> f64 {
+        self.inner.gamma_a
+    }
+    /// gamma_b of (23).
+    #[getter]
+    fn gamma_b(&self) -> f64 {
+        self.inner.gamma_b
+    }
+    /// Smallest gamma1.
+    #[getter]
+    fn gamma1_min(&self) -> f64 {
+        self.inner.gamma1_min
+    }
+    /// Largest gamma1.
+    #[getter]
+    fn gamma1_max(&self) -> f64 {
+        self.inner.gamma1_max
+    }
+    /// Whether gamma1 is one number (the paper's proof covers only that case).
+    #[getter]
+    fn uniform_gamma1(&self) -> bool {
+        self.inner.uniform_gamma1
+    }
+    /// Whether (25) and (26) all hold and lambda > 0.
+    #[getter]
+    fn all_hold(&self) -> bool {
+        self.inner.all_hold()
+    }
+    /// The check named `name` ("alpha1", "alpha2", "alpha3", "gamma2", "beta").
+    fn __getitem__(&self, py: Python<'_>, name: &str) -> PyResult<ConditionCheck> {
+        self.inner
+            .checks
+            .iter()
+            .find(|c| condition_name(c.condition) == name)
+            .map(|c| ConditionCheck { inner: *c })
+            .ok_or_else(|| {
+                errors::input(
+                    py,
+                    format!(
+                        "no condition named {name:?}; expected one of alpha1, alpha2, alpha3, gamma2, beta"
+                    ),
+                )
+            })
+    }
+    pub(crate) fn __repr__(&self) -> String {
+        let r = &self.inner;
+        let mut s = format!(
+            "ConditionReport(all_hold={}, lambda={:.6}, gamma_a={:.6}, gamma_b={:.6}",
+            if r.all_hold() { "True" } else { "False" },
+            r.lambda,
+            r.gamma_a,
+            r.gamma_b
+        );
+        for c in &r.checks {
+            let _ = write!(
+                s,
+                "\n  {:<46} {:>12.6} > {:<12.6} {}",
+                c.condition.text(),
+                c.lhs,
+                c.rhs,
+                if c.holds() { "ok" } else { "VIOLATED" }
+            );
+        }
+        s.push(')');
+        s
+    }
+}
+
+fn bounds(py: Python<'_>, m_lower: f64, zeta_nd1: f64, zeta_nd2: f64) -> PyResult<Bounds<f64>> {
+    let b = Bounds {
+        m_lower,
+        zeta_nd1,
+        zeta_nd2,
+    };
+    b.validate().map_err(|e| errors::gain(py, e))?;
+    Ok(b)
+}
+
+/// Evaluates the sufficient conditions (23)-(26) for `gains`, the plant and trajectory
+/// bounds `m_lower` (2), `zeta_nd1`, `zeta_nd2` (22), the free constant `zeta` (24) and the
+/// split `gamma_a_fraction` of (23).
+///
+/// # Errors
+/// `GainError` for a NaN, infinite or out-of-range value.
+#[pyfunction]
+#[pyo3(signature = (gains, *, m_lower, zeta_nd1, zeta_nd2, zeta, gamma_a_fraction=0.5))]
+pub fn check_conditions(
+    py: Python<'_>,
+    gains: &Gains,
+    m_lower: f64,
+    zeta_nd1: f64,
+    zeta_nd2: f64,
+    zeta: f64,
+    gamma_a_fraction: f64,
+) -> PyResult<ConditionReport> {
+    let b = bounds(py, m_lower, zeta_nd1, zeta_nd2)?;
+    satrise_core::check_conditions(&gains.inner, &b, zeta, gamma_a_fraction)
+        .map(|inner| ConditionReport { inner })
+        .map_err(|e| errors::gain(py, e))
+}
+
+/// The result of `design_gains`: gains satisfying (25)-(26), the zeta used and the report.
+#[pyclass(module = "satrise._satrise", name = "Design", frozen)]
+#[derive(Debug, Clone)]
+pub struct Design {
+    gains: Gains,
+    zeta: f64,
+    report: ConditionReport,
+}
+
+#[pymethods]
+impl Design {
+    /// The designed gains.
+    #[getter]
+    fn gains(&self) -> Gains {
+        self.gains.clone()
+    }
+    /// The zeta of (24) used.
+    #[getter]
+    fn zeta(&self) -> f64 {
+        self.zeta
+    }
+    /// The conditions evaluated for the gains and zeta (all hold).
+    #[getter]
+    fn report(&self) -> ConditionReport {
+        self.report.clone()
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "Design(gains={}, zeta={:?},\n report={})",
+            self.gains.__repr__(),
+            self.zeta,
+            self.report.__repr__()
+        )
+    }
+}
+
+/// Designs gains for the torque limits `gamma1` (one per joint) that satisfy (25)-(26) with
+/// the safety `margin`; any gain given is kept and checked.
+///
+/// # Errors
+/// `GainError` for bad inputs or when no gains satisfy the conditions with the fixed
+/// values; `ShapeError` for a bad `gamma1` shape.
+#[pyfunction]
+#[pyo3(signature = (
+    gamma1, *, m_lower, zeta_nd1, zeta_nd2, zeta=None, margin=1.5, gamma_a_fraction=0.5,
+    alpha1=None, alpha2=None, alpha3=None, gamma2=None, beta=None
+))]
+#[allow(clippy::too_many_arguments)]
+pub fn design_gains(
+    py: Python<'_>,
+    gamma1: &Bound<'_, PyAny>,
+    m_lower: f64,
+    zeta_nd1: f64,
+    zeta_nd2: f64,
+    zeta: Option<f64>,
+    margin: f64,
+    gamma_a_fraction: f64,
+    alpha1: Option<f64>,
+    alpha2: Option<f64>,
+    alpha3: Option<f64>,
+    gamma2: Option<f64>,
+    beta: Option<f64>,
+) -> PyResult<Design> {
+    let g1 = if gamma1.is_instance_of::<PyList>() || gamma1.hasattr("__len__")? {
+        convert::any_vector(py, gamma1, "gamma1", false)?
+    } else {
+        DVector::from_element(1, gamma1.extract::<f64>()?)
+    };
+    let spec = DesignSpec {
+        bounds: bounds(py, m_lower, zeta_nd1, zeta_nd2)?,
+        zeta,
+        margin,
+        gamma_a_fraction,
+        alpha1,
+        alpha2,
+        alpha3,
+        gamma2,
+        beta,
+    };
+    let d = satrise_core::design_gains(g1, &spec).map_err(|e| errors::gain(py, e))?;
+    Ok(Design {
+        gains: Gains { inner: d.gains },
+        zeta: d.zeta,
+        report: ConditionReport { inner: d.report },
+    })
+}

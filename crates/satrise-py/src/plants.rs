@@ -1,0 +1,571 @@
+//! The plants: a `Plant` base class with the dynamics terms, and `TwoLinkArm`, `Pendulum`,
+//! `NLinkArm` and `UrdfRobot`. Every input is shape-checked and must be finite before it
+//! reaches a Rust algorithm.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{DMatrix, DVector};
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
+use satrise_sim::any_plant::AnyPlant;
+use satrise_sim::plant::Plant as _;
+use satrise_sim::robot::{self, Data, ModelOptions, RobotError, UrdfPlant};
+use satrise_sim::scenario::PlantSpec;
+
+use crate::convert;
+use crate::errors;
+
+/// A rigid-body plant `M(q) q'' + Vm(q, q') q' + G(q) + F(q') = tau` in SI units. Vectors
+/// have shape (dof,), matrices (dof, dof). Not constructed directly: use `TwoLinkArm`,
+/// `Pendulum`, `NLinkArm` or `UrdfRobot`.
+#[pyclass(module = "satrise._satrise", name = "Plant", subclass, frozen)]
+#[derive(Debug, Clone)]
+pub struct Plant {
+    /// The plant.
+    pub inner: AnyPlant,
+}
+
+impl Plant {
+    fn vec(&self, py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<DVector<f64>> {
+        convert::vector(py, obj, name, self.inner.dof(), true)
+    }
+
+    fn square(&self) -> DMatrix<f64> {
+        let n = self.inner.dof();
+        DMatrix::zeros(n, n)
+    }
+}
+
+fn plant_error(py: Python<'_>, e: &satrise_sim::scenario::ScenarioError) -> PyErr {
+    errors::input(py, e.to_string().replace("invalid scenario: ", ""))
+}
+
+#[pymethods]
+impl Plant {
+    /// Number of generalized coordinates.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.inner.dof()
+    }
+
+    /// The inertia matrix `M(q)`, shape (dof, dof).
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = self.vec(py, q, "q")?;
+        let mut out = self.square();
+        self.inner
+            .mass_matrix(&mut self.inner.workspace(), &q, &mut out);
+        Ok(convert::to_array2(py, &out))
+    }
+
+    /// `Mdot(q, qdot) = sum_k dM/dq_k qdot_k`, shape (dof, dof).
+    fn mass_matrix_dot<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qdot: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = self.vec(py, q, "q")?;
+        let qdot = self.vec(py, qdot, "qdot")?;
+        let mut out = self.square();
+        self.inner
+            .mass_matrix_dot(&mut self.inner.workspace(), &q, &qdot, &mut out);
+        Ok(convert::to_array2(py, &out))
+    }
+
+    /// The centripetal-Coriolis matrix `Vm(q, qdot)` (Christoffel-consistent: `Mdot - 2 Vm`
+    /// is skew-symmetric), shape (dof, dof).
+    fn coriolis_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qdot: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let q = self.vec(py, q, "q")?;
+        let qdot = self.vec(py, qdot, "qdot")?;
+        let mut out = self.square();
+        match &self.inner {
+            AnyPlant::TwoLink(p) => p.coriolis_matrix(&q, &qdot, &mut out),
+            AnyPlant::Pendulum(_) => {}
+            AnyPlant::NLink(p) => p.coriolis_matrix(&mut p.workspace(), &q, &qdot, &mut out),
+            AnyPlant::Urdf(p) => {
+                let mut data = Data::new(p.model());
+                robot::coriolis_matrix(p.model(), &mut data, &q, &qdot)
+                    .map_err(|e| errors::robot(py, &e))?;
+                out.copy_from(data.coriolis_matrix());
+            }
+        }
+        Ok(convert::to_array2(py, &out))
+    }
+
+    /// `Vm(q, qdot) qdot`, shape (dof,).
+    fn coriolis_product<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qdot: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = self.vec(py, q, "q")?;
+        let qdot = self.vec(py, qdot, "qdot")?;
+        let mut out = DVector::zeros(self.inner.dof());
+        self.inner
+            .coriolis_product(&mut self.inner.workspace(), &q, &qdot, &mut out);
+        Ok(convert::to_array1(py, &out))
+    }
+
+    /// The gravity vector `G(q)`, shape (dof,).
+    fn gravity<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = self.vec(py, q, "q")?;
+        let mut out = DVector::zeros(self.inner.dof());
+        self.inner
+            .gravity(&mut self.inner.workspace(), &q, &mut out);
+        Ok(convert::to_array1(py, &out))
+    }
+
+    /// The smooth friction `F(qdot) = fd qdot + fs tanh(k qdot)`, shape (dof,).
+    fn friction<'py>(
+        &self,
+        py: Python<'py>,
+        qdot: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let qdot = self.vec(py, qdot, "qdot")?;
+        let mut out = DVector::zeros(self.inner.dof());
+        self.inner.friction(&qdot, &mut out);
+        Ok(convert::to_array1(py, &out))
+    }
+
+    /// Inverse dynamics with friction, `tau = M qddot + Vm qdot + G + F`, shape (dof,).
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qdot: &Bound<'py, PyAny>,
+        qddot: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = self.vec(py, q, "q")?;
+        let qdot = self.vec(py, qdot, "qdot")?;
+        let qddot = self.vec(py, qddot, "qddot")?;
+        let mut out = DVector::zeros(self.inner.dof());
+        self.inner
+            .inverse_dynamics(&mut self.inner.workspace(), &q, &qdot, &qddot, &mut out);
+        Ok(convert::to_array1(py, &out))
+    }
+
+    /// Forward dynamics: `qddot` solving `M qddot = tau - Vm qdot - G - F`, shape (dof,).
+    /// Raises `InputError` when `M(q)` cannot be factorised.
+    fn forward_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qdot: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let q = self.vec(py, q, "q")?;
+        let qdot = self.vec(py, qdot, "qdot")?;
+        let tau = self.vec(py, tau, "tau")?;
+        let mut out = DVector::zeros(self.inner.dof());
+        if self
+            .inner
+            .forward_dynamics(&mut self.inner.workspace(), &q, &qdot, &tau, &mut out)
+        {
+            Ok(convert::to_array1(py, &out))
+        } else {
+            Err(errors::input(
+                py,
+                "M(q) is not positive definite: forward dynamics is undefined",
+            ))
+        }
+    }
+
+    /// Total mechanical energy (kinetic plus potential), J.
+    fn energy(
+        &self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qdot: &Bound<'_, PyAny>,
+    ) -> PyResult<f64> {
+        let q = self.vec(py, q, "q")?;
+        let qdot = self.vec(py, qdot, "qdot")?;
+        Ok(self.inner.energy(&mut self.inner.workspace(), &q, &qdot))
+    }
+
+    fn __repr__(&self) -> String {
+        match &self.inner {
+            AnyPlant::TwoLink(p) => format!(
+                "TwoLinkArm(p1={:?}, p2={:?}, p3={:?}, fd={:?}, fs={:?}, friction_sharpness={:?})",
+                p.p1, p.p2, p.p3, p.fd, p.fs, p.friction_sharpness
+            ),
+            AnyPlant::Pendulum(p) => format!(
+                "Pendulum(mass={:?}, com_distance={:?}, inertia={:?}, viscous={:?}, coulomb={:?})",
+                p.mass, p.com_distance, p.inertia, p.viscous, p.coulomb
+            ),
+            AnyPlant::NLink(p) => format!(
+                "NLinkArm(dof={}, gravity={:?})",
+                p.links().len(),
+                p.gravity_acceleration()
+            ),
+            AnyPlant::Urdf(p) => format!(
+                "UrdfRobot(name={:?}, dof={}, joints={:?})",
+                p.model().name(),
+                p.model().dof(),
+                p.model().joint_names()
+            ),
+        }
+    }
+}
+
+/// The planar two-link direct-drive arm (no gravity); parameters default to the
+/// literature's values (`p1 = 3.473, p2 = 0.196, p3 = 0.242` kg m^2, friction `fd`, `fs`).
+#[pyclass(module = "satrise._satrise", name = "TwoLinkArm", extends = Plant, frozen)]
+#[derive(Debug)]
+pub struct TwoLinkArm;
+
+#[pymethods]
+impl TwoLinkArm {
+    /// Raises `InputError` unless `p1, p2, p3 > 0` with `p1 p2 > (p2 + p3)^2` and friction
+    /// `>= 0`.
+    #[new]
+    #[pyo3(signature = (*, p1=None, p2=None, p3=None, fd=None, fs=None, friction_sharpness=None))]
+    fn py_new(
+        py: Python<'_>,
+        p1: Option<f64>,
+        p2: Option<f64>,
+        p3: Option<f64>,
+        fd: Option<[f64; 2]>,
+        fs: Option<[f64; 2]>,
+        friction_sharpness: Option<f64>,
+    ) -> PyResult<PyClassInitializer<Self>> {
+        if let Some(k) = friction_sharpness {
+            if !(k.is_finite() && k >= 0.0) {
+                return Err(errors::input(
+                    py,
+                    format!("friction_sharpness must be finite and >= 0, got {k}"),
+                ));
+            }
+        }
+        let spec = PlantSpec::TwoLink {
+            p1,
+            p2,
+            p3,
+            fd,
+            fs,
+            friction_sharpness,
+        };
+        let inner = spec
+            .build(Path::new("."))
+            .map_err(|e| plant_error(py, &e))?;
+        Ok(PyClassInitializer::from(Plant { inner }).add_subclass(Self))
+    }
+}
+
+/// A 1-DoF pendulum: a uniform rod of `length` (m) and `mass` (kg) under gravity, with
+/// viscous (N m s) and Coulomb (N m) friction.
+#[pyclass(module = "satrise._satrise", name = "Pendulum", extends = Plant, frozen)]
+#[derive(Debug)]
+pub struct Pendulum;
+
+#[pymethods]
+impl Pendulum {
+    /// Raises `InputError` unless `length > 0`, `mass > 0` and friction is finite, `>= 0`.
+    #[new]
+    #[pyo3(signature = (length, mass, *, viscous=0.0, coulomb=0.0))]
+    fn py_new(
+        py: Python<'_>,
+        length: f64,
+        mass: f64,
+        viscous: f64,
+        coulomb: f64,
+    ) -> PyResult<PyClassInitializer<Self>> {
+        if !(viscous.is_finite() && viscous >= 0.0 && coulomb.is_finite() && coulomb >= 0.0) {
+            return Err(errors::input(
+                py,
+                format!(
+                    "friction must be finite and >= 0, got viscous={viscous}, coulomb={coulomb}"
+                ),
+            ));
+        }
+        let spec = PlantSpec::Pendulum {
+            length,
+            mass,
+            viscous,
+            coulomb,
+        };
+        let inner = spec
+            .build(Path::new("."))
+            .map_err(|e| plant_error(py, &e))?;
+        Ok(PyClassInitializer::from(Plant { inner }).add_subclass(Self))
+    }
+}
+
+/// One link given as a mapping `{"length", "mass", "viscous"?, "coulomb"?}` or a tuple
+/// `(length, mass[, viscous, coulomb])`.
+fn link_spec(
+    py: Python<'_>,
+    index: usize,
+    obj: &Bound<'_, PyAny>,
+) -> PyResult<satrise_sim::scenario::LinkSpec> {
+    let bad = || {
+        errors::input(
+            py,
+            format!(
+                "links[{index}] must be a dict with length and mass (and optional viscous, coulomb) or a tuple (length, mass[, viscous, coulomb]), got {}",
+                convert::type_name(obj)
+            ),
+        )
+    };
+    let number = |v: Option<Bound<'_, PyAny>>, default: Option<f64>| -> PyResult<f64> {
+        match v {
+            Some(v) => v.extract::<f64>().map_err(|_| bad()),
+            None => default.ok_or_else(bad),
+        }
+    };
+    if let Ok(d) = obj.cast::<PyDict>() {
+        for key in d.keys() {
+            let k: String = key.extract().map_err(|_| bad())?;
+            if !matches!(k.as_str(), "length" | "mass" | "viscous" | "coulomb") {
+                return Err(errors::input(
+                    py,
+                    format!(
+                        "links[{index}]: unknown key {k:?} (expected length, mass, viscous, coulomb)"
+                    ),
+                ));
+            }
+        }
+        return Ok(satrise_sim::scenario::LinkSpec {
+            length: number(d.get_item("length")?, None)?,
+            mass: number(d.get_item("mass")?, None)?,
+            viscous: number(d.get_item("viscous")?, Some(0.0))?,
+            coulomb: number(d.get_item("coulomb")?, Some(0.0))?,
+        });
+    }
+    let items: Vec<f64> = if obj.is_instance_of::<PyTuple>() || obj.is_instance_of::<PyList>() {
+        obj.extract().map_err(|_| bad())?
+    } else {
+        return Err(bad());
+    };
+    match items.as_slice() {
+        [length, mass] => Ok(satrise_sim::scenario::LinkSpec {
+            length: *length,
+            mass: *mass,
+            viscous: 0.0,
+            coulomb: 0.0,
+        }),
+        [length, mass, viscous, coulomb] => Ok(satrise_sim::scenario::LinkSpec {
+            length: *length,
+            mass: *mass,
+            viscous: *viscous,
+            coulomb: *coulomb,
+        }),
+        _ => Err(bad()),
+    }
+}
+
+/// An n-link planar arm of uniform rods in a vertical plane (angles from hanging down).
+#[pyclass(module = "satrise._satrise", name = "NLinkArm", extends = Plant, frozen)]
+#[derive(Debug)]
+pub struct NLinkArm;
+
+#[pymethods]
+impl NLinkArm {
+    /// `links`: a non-empty list, base first, of dicts `{"length": m, "mass": kg,
+    /// "viscous": N m s, "coulomb": N m}` or tuples `(length, mass[, viscous, coulomb])`;
+    /// `gravity` in m/s^2. Raises `InputError` for an empty list or a bad link.
+    #[new]
+    #[pyo3(signature = (links, *, gravity=9.81))]
+    fn py_new(
+        py: Python<'_>,
+        links: &Bound<'_, PyAny>,
+        gravity: f64,
+    ) -> PyResult<PyClassInitializer<Self>> {
+        let list: Vec<Bound<'_, PyAny>> =
+            if links.is_instance_of::<PyList>() || links.is_instance_of::<PyTuple>() {
+                links.try_iter()?.collect::<PyResult<_>>()?
+            } else {
+                return Err(errors::input(
+                    py,
+                    format!("links must be a list, got {}", convert::type_name(links)),
+                ));
+            };
+        let links = list
+            .iter()
+            .enumerate()
+            .map(|(i, l)| link_spec(py, i, l))
+            .collect::<PyResult<Vec<_>>>()?;
+        let spec = PlantSpec::NLink {
+            links,
+            gravity: Some(gravity),
+        };
+        let inner = spec
+            .build(Path::new("."))
+            .map_err(|e| plant_error(py, &e))?;
+        Ok(PyClassInitializer::from(Plant { inner }).add_subclass(Self))
+    }
+}
+
+/// A fixed-base robot loaded from URDF, with its own RNEA, CRBA, Coriolis matrix and
+/// `Mdot`. `q` holds joint angles (rad) or displacements (m) in the order of
+/// `joint_names`.
+#[pyclass(module = "satrise._satrise", name = "UrdfRobot", extends = Plant, frozen)]
+#[derive(Debug)]
+pub struct UrdfRobot;
+
+fn options(
+    py: Python<'_>,
+    actuated: Option<Vec<String>>,
+    locked: Option<BTreeMap<String, f64>>,
+    gravity: Option<[f64; 3]>,
+    friction_sharpness: Option<f64>,
+) -> PyResult<ModelOptions> {
+    let mut o = ModelOptions {
+        actuated,
+        locked: locked.unwrap_or_default().into_iter().collect(),
+        ..ModelOptions::default()
+    };
+    if let Some(g) = gravity {
+        if !g.iter().all(|x| x.is_finite()) {
+            return Err(convert::non_finite(py, "gravity"));
+        }
+        o.gravity = g.into();
+    }
+    if let Some(k) = friction_sharpness {
+        if !(k.is_finite() && k >= 0.0) {
+            return Err(errors::input(
+                py,
+                format!("friction_sharpness must be finite and >= 0, got {k}"),
+            ));
+        }
+        o.friction_sharpness = k;
+    }
+    Ok(o)
+}
+
+fn urdf_robot(
+    plant: Result<UrdfPlant, RobotError>,
+    py: Python<'_>,
+) -> PyResult<PyClassInitializer<UrdfRobot>> {
+    let plant = plant.map_err(|e| errors::robot(py, &e))?;
+    Ok(PyClassInitializer::from(Plant {
+        inner: AnyPlant::Urdf(plant),
+    })
+    .add_subclass(UrdfRobot))
+}
+
+impl UrdfRobot {
+    fn model<'a>(slf: &'a PyRef<'_, Self>) -> Option<&'a robot::Model> {
+        match &slf.as_super().inner {
+            AnyPlant::Urdf(p) => Some(p.model()),
+            _ => None,
+        }
+    }
+}
+
+#[pymethods]
+impl UrdfRobot {
+    /// Loads the URDF file at `path`. `actuated`: the joints to keep (default: every movable
+    /// joint not locked); `locked`: joints fixed at the given values; `gravity` (m/s^2) in
+    /// the root frame; `friction_sharpness` k of `tanh(k qdot)`. Raises `UrdfError`.
+    #[staticmethod]
+    #[pyo3(signature = (path, *, actuated=None, locked=None, gravity=None, friction_sharpness=None))]
+    fn from_file(
+        py: Python<'_>,
+        path: PathBuf,
+        actuated: Option<Vec<String>>,
+        locked: Option<BTreeMap<String, f64>>,
+        gravity: Option<[f64; 3]>,
+        friction_sharpness: Option<f64>,
+    ) -> PyResult<Py<Self>> {
+        let o = options(py, actuated, locked, gravity, friction_sharpness)?;
+        let init = urdf_robot(UrdfPlant::from_urdf_file(&path, &o), py)?;
+        Py::new(py, init)
+    }
+
+    /// Parses URDF text; options as `from_file`. Raises `UrdfError`.
+    #[staticmethod]
+    #[pyo3(signature = (xml, *, actuated=None, locked=None, gravity=None, friction_sharpness=None))]
+    fn from_string(
+        py: Python<'_>,
+        xml: &str,
+        actuated: Option<Vec<String>>,
+        locked: Option<BTreeMap<String, f64>>,
+        gravity: Option<[f64; 3]>,
+        friction_sharpness: Option<f64>,
+    ) -> PyResult<Py<Self>> {
+        let o = options(py, actuated, locked, gravity, friction_sharpness)?;
+        let init = urdf_robot(UrdfPlant::from_urdf_str(xml, &o), py)?;
+        Py::new(py, init)
+    }
+
+    /// The robot's name.
+    #[getter]
+    fn name(slf: PyRef<'_, Self>) -> String {
+        Self::model(&slf)
+            .map(|m| m.name().to_string())
+            .unwrap_or_default()
+    }
+
+    /// The actuated joints, in the order of `q`.
+    #[getter]
+    fn joint_names(slf: PyRef<'_, Self>) -> Vec<String> {
+        Self::model(&slf)
+            .map(|m| m.joint_names().to_vec())
+            .unwrap_or_default()
+    }
+
+    /// The URDF effort limits (N m or N) per joint, None where the URDF gives none.
+    #[getter]
+    fn effort_limits(slf: PyRef<'_, Self>) -> Vec<Option<f64>> {
+        Self::model(&slf)
+            .map(|m| m.effort_limits().to_vec())
+            .unwrap_or_default()
+    }
+
+    /// The URDF velocity limits per joint, None where the URDF gives none.
+    #[getter]
+    fn velocity_limits(slf: PyRef<'_, Self>) -> Vec<Option<f64>> {
+        Self::model(&slf)
+            .map(|m| m.velocity_limits().to_vec())
+            .unwrap_or_default()
+    }
+
+    /// Lower position limits per joint (-inf where unlimited).
+    #[getter]
+    fn lower_limits<'py>(slf: PyRef<'py, Self>, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        convert::slice_array(py, Self::model(&slf).map_or(&[], |m| m.lower_limits()))
+    }
+
+    /// Upper position limits per joint (+inf where unlimited).
+    #[getter]
+    fn upper_limits<'py>(slf: PyRef<'py, Self>, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        convert::slice_array(py, Self::model(&slf).map_or(&[], |m| m.upper_limits()))
+    }
+
+    /// Rigid-body inverse dynamics without friction, `tau = M qddot + C qdot + G` (RNEA),
+    /// shape (dof,).
+    fn rnea<'py>(
+        slf: PyRef<'py, Self>,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qdot: &Bound<'py, PyAny>,
+        qddot: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let Some(model) = Self::model(&slf) else {
+            return Err(errors::input(py, "not a URDF robot"));
+        };
+        let n = model.dof();
+        let q = convert::vector(py, q, "q", n, true)?;
+        let qdot = convert::vector(py, qdot, "qdot", n, true)?;
+        let qddot = convert::vector(py, qddot, "qddot", n, true)?;
+        let mut data = Data::new(model);
+        robot::rnea(model, &mut data, &q, &qdot, &qddot).map_err(|e| errors::robot(py, &e))?;
+        Ok(convert::to_array1(py, data.tau()))
+    }
+}

@@ -1,0 +1,293 @@
+//! Scenarios from Python: a dict (the TOML file's structure), a TOML path or None (the
+//! embedded default), with dotted-key overrides such as `{"controller.beta": 3.0}`.
+//!
+//! Everything goes through `toml::Value`, so a dict scenario is deserialized by the same
+//! serde code as a TOML file (same keys, same defaults, same errors) and floats are carried
+//! bit for bit (no text round trip).
+
+use std::path::{Path, PathBuf};
+
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use satrise_sim::log::SIGNALS;
+use satrise_sim::plant::Plant as _;
+use satrise_sim::scenario::{Built, DEFAULT_SCENARIO, Scenario};
+use satrise_sim::simulate::ControlMode;
+use toml::{Table, Value};
+
+use crate::convert;
+use crate::errors::{self, Kind};
+
+/// A scenario ready to build, and the folder relative URDF paths resolve against.
+#[derive(Debug, Clone)]
+pub struct Source {
+    /// The scenario as a TOML value.
+    pub value: Value,
+    /// Base folder for relative paths.
+    pub base: PathBuf,
+}
+
+fn scenario_err(py: Python<'_>, message: impl Into<String>) -> PyErr {
+    errors::new_err(py, Kind::Scenario, message)
+}
+
+/// A Python value as a TOML value; `None` in a dict drops the key.
+///
+/// # Errors
+/// `ScenarioError` naming `key` for a value TOML cannot hold.
+pub fn to_toml(py: Python<'_>, obj: &Bound<'_, PyAny>, key: &str) -> PyResult<Option<Value>> {
+    if obj.is_none() {
+        return Ok(None);
+    }
+    if obj.is_instance_of::<PyBool>() {
+        return Ok(Some(Value::Boolean(obj.extract()?)));
+    }
+    if obj.is_instance_of::<PyInt>() {
+        return match obj.extract::<i64>() {
+            Ok(i) => Ok(Some(Value::Integer(i))),
+            Err(_) => Err(scenario_err(py, format!("{key}: integer out of range"))),
+        };
+    }
+    if obj.is_instance_of::<PyFloat>() {
+        return Ok(Some(Value::Float(obj.extract()?)));
+    }
+    if obj.is_instance_of::<PyString>() {
+        return Ok(Some(Value::String(obj.extract()?)));
+    }
+    if let Ok(d) = obj.cast::<PyDict>() {
+        let mut t = Table::new();
+        for (k, v) in d.iter() {
+            let Ok(k) = k.extract::<String>() else {
+                return Err(scenario_err(
+                    py,
+                    format!(
+                        "{key}: keys must be strings, got {}",
+                        convert::type_name(&k)
+                    ),
+                ));
+            };
+            let sub = if key.is_empty() {
+                k.clone()
+            } else {
+                format!("{key}.{k}")
+            };
+            if let Some(v) = to_toml(py, &v, &sub)? {
+                t.insert(k, v);
+            }
+        }
+        return Ok(Some(Value::Table(t)));
+    }
+    if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        let mut items = Vec::new();
+        for (i, v) in obj.try_iter()?.enumerate() {
+            let v = v?;
+            match to_toml(py, &v, &format!("{key}[{i}]"))? {
+                Some(v) => items.push(v),
+                None => {
+                    return Err(scenario_err(
+                        py,
+                        format!("{key}[{i}]: None is not allowed in a list"),
+                    ));
+                }
+            }
+        }
+        return Ok(Some(Value::Array(items)));
+    }
+    // NumPy arrays and scalars (and anything else with tolist()).
+    if obj.hasattr("tolist")? && obj.hasattr("dtype")? {
+        let plain = obj.call_method0("tolist")?;
+        return to_toml(py, &plain, key);
+    }
+    // pathlib.Path and other os.PathLike values.
+    if obj.hasattr("__fspath__")? {
+        let plain = obj.call_method0("__fspath__")?;
+        return to_toml(py, &plain, key);
+    }
+    Err(scenario_err(
+        py,
+        format!(
+            "{}: a {} cannot be stored in a scenario (use numbers, strings, lists and dicts)",
+            if key.is_empty() { "scenario" } else { key },
+            convert::type_name(obj)
+        ),
+    ))
+}
+
+/// Sets (or, for `None`, removes) the dotted `key` in `value`, creating tables on the way.
+/// `simulation.q0` and `simulation__q0` are the same key.
+///
+/// # Errors
+/// `ScenarioError` when a part of the path is not a table.
+pub fn set_dotted(
+    py: Python<'_>,
+    value: &mut Value,
+    key: &str,
+    new: Option<Value>,
+) -> PyResult<()> {
+    let key = key.replace("__", ".");
+    let parts: Vec<&str> = key.split('.').collect();
+    if parts.iter().any(|p| p.is_empty()) {
+        return Err(scenario_err(
+            py,
+            format!("override key {key:?} is empty or has an empty part"),
+        ));
+    }
+    let mut cur = value;
+    let Some((last, path)) = parts.split_last() else {
+        return Err(scenario_err(py, "empty override key"));
+    };
+    for (i, part) in path.iter().enumerate() {
+        let Value::Table(t) = cur else {
+            return Err(scenario_err(
+                py,
+                format!(
+                    "cannot override {key}: {} is not a table",
+                    parts.get(..i).unwrap_or(&[]).join(".")
+                ),
+            ));
+        };
+        cur = t
+            .entry((*part).to_string())
+            .or_insert_with(|| Value::Table(Table::new()));
+    }
+    let Value::Table(t) = cur else {
+        return Err(scenario_err(
+            py,
+            format!("cannot override {key}: {} is not a table", path.join(".")),
+        ));
+    };
+    match new {
+        Some(v) => {
+            t.insert((*last).to_string(), v);
+        }
+        None => {
+            t.remove(*last);
+        }
+    }
+    Ok(())
+}
+
+fn parse_text(py: Python<'_>, text: &str, what: &str) -> PyResult<Value> {
+    text.parse::<Table>()
+        .map(Value::Table)
+        .map_err(|e| scenario_err(py, format!("invalid scenario {what}: {e}")))
+}
+
+/// The scenario given to `simulate`/`sweep`: a dict, a TOML path (str or os.PathLike) or
+/// None (the default).
+///
+/// # Errors
+/// `ScenarioError` for an unreadable file, invalid TOML or a value of another type.
+pub fn source(py: Python<'_>, scenario: Option<&Bound<'_, PyAny>>) -> PyResult<Source> {
+    let Some(obj) = scenario.filter(|o| !o.is_none()) else {
+        return Ok(Source {
+            value: parse_text(py, DEFAULT_SCENARIO, "(default)")?,
+            base: PathBuf::from("."),
+        });
+    };
+    if obj.is_instance_of::<PyDict>() {
+        let value = to_toml(py, obj, "")?.unwrap_or(Value::Table(Table::new()));
+        return Ok(Source {
+            value,
+            base: PathBuf::from("."),
+        });
+    }
+    if let Ok(path) = obj.extract::<PathBuf>() {
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            scenario_err(py, format!("cannot read scenario {}: {e}", path.display()))
+        })?;
+        return Ok(Source {
+            value: parse_text(py, &text, &path.display().to_string())?,
+            base: path.parent().map(Path::to_path_buf).unwrap_or_default(),
+        });
+    }
+    Err(errors::input(
+        py,
+        format!(
+            "scenario must be a dict, a path to a TOML file or None, got {}",
+            convert::type_name(obj)
+        ),
+    ))
+}
+
+impl Source {
+    /// Applies overrides `{dotted.key: value}`.
+    ///
+    /// # Errors
+    /// As [`set_dotted`] and [`to_toml`].
+    pub fn apply(&mut self, py: Python<'_>, overrides: Option<&Bound<'_, PyDict>>) -> PyResult<()> {
+        if let Some(o) = overrides {
+            for (k, v) in o.iter() {
+                let key: String = k.extract()?;
+                let new = to_toml(py, &v, &key)?;
+                set_dotted(py, &mut self.value, &key, new)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Deserializes and builds the scenario.
+    ///
+    /// # Errors
+    /// `ScenarioError` (or `UrdfError`) naming the offending key.
+    pub fn build(&self, py: Python<'_>) -> PyResult<Built> {
+        let scenario: Scenario = self.value.clone().try_into().map_err(|e| {
+            scenario_err(
+                py,
+                format!(
+                    "invalid scenario: {}",
+                    e.to_string().trim_end().replace('\n', " ")
+                ),
+            )
+        })?;
+        let built = scenario
+            .build(&self.base)
+            .map_err(|e| errors::scenario(py, &e))?;
+        check_size(py, &built)?;
+        Ok(built)
+    }
+}
+
+/// Most samples one run may have (about 28 hours at 1 kHz).
+pub const MAX_SAMPLES: f64 = 1e8;
+
+/// Most bytes the log of one run may take.
+pub const MAX_LOG_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
+
+/// Refuses runs whose sample count or log would not fit in memory (an allocation failure
+/// aborts the process, so it must not be attempted).
+fn check_size(py: Python<'_>, built: &Built) -> PyResult<()> {
+    let o = &built.options;
+    let dt = match o.mode {
+        ControlMode::Sampled { period, .. } => period,
+        ControlMode::Continuous { step } => step,
+    };
+    let samples = o.duration / dt;
+    if !(dt.is_finite() && dt > 0.0 && o.duration.is_finite() && o.duration > 0.0) {
+        // The simulator reports these itself.
+        return Ok(());
+    }
+    if samples > MAX_SAMPLES {
+        return Err(scenario_err(
+            py,
+            format!(
+                "invalid scenario: simulation.duration / simulation.period = {samples:.3e} samples, more than the limit of {MAX_SAMPLES:.0e}"
+            ),
+        ));
+    }
+    #[allow(clippy::cast_precision_loss)]
+    let bytes = (samples / o.decimation.max(1) as f64 + 1.0)
+        * built.plant.dof() as f64
+        * (SIGNALS.len() as f64 + 1.0)
+        * 8.0;
+    if bytes > MAX_LOG_BYTES {
+        return Err(scenario_err(
+            py,
+            format!(
+                "invalid scenario: the log would take {:.1} GiB (limit 4 GiB); raise simulation.decimation or shorten the run",
+                bytes / 1024.0 / 1024.0 / 1024.0
+            ),
+        ));
+    }
+    Ok(())
+}

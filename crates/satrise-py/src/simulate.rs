@@ -1,0 +1,552 @@
+//! `simulate`, `sweep` and the CLI entry point. Every run happens with the GIL released.
+
+use std::io::Write as _;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use numpy::{PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use rayon::prelude::*;
+use satrise_sim::log::SIGNALS;
+use satrise_sim::metrics::Metrics;
+use satrise_sim::monitor::MonitorReport;
+use satrise_sim::scenario::{Built, ScenarioError};
+use satrise_sim::simulate::SimResult as RustResult;
+
+use crate::convert;
+use crate::errors;
+use crate::gains::ConditionReport;
+use crate::scenario::{self, Source};
+
+/// The outcome of `simulate`: every logged signal as an array of shape (samples, n), the
+/// sample times `t` (samples,), the `metrics` and the Lyapunov `monitor` report.
+#[pyclass(module = "satrise._satrise", name = "SimResult", frozen)]
+#[derive(Debug, Clone)]
+pub struct SimResult {
+    inner: RustResult,
+    duration: f64,
+}
+
+fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("window_start", m.window_start)?;
+    d.set_item("rms_e1", m.rms_e1)?;
+    d.set_item("max_e1", m.max_e1)?;
+    d.set_item("max_e1_overall", m.max_e1_overall)?;
+    d.set_item("saturation_share", m.saturation_share)?;
+    d.set_item("last_saturated", m.last_saturated)?;
+    d.set_item("control_energy", m.control_energy)?;
+    d.set_item("bound_violations", m.bound_violations)?;
+    d.set_item("samples", m.samples)?;
+    for (name, v) in per_joint_metrics(m) {
+        d.set_item(name, convert::slice_array(py, v))?;
+    }
+    Ok(d)
+}
+
+fn per_joint_metrics(m: &Metrics) -> [(&'static str, &[f64]); 5] {
+    [
+        ("rms_e1_joint", &m.rms_e1_joint),
+        ("max_e1_joint", &m.max_e1_joint),
+        ("max_u", &m.max_u),
+        ("max_u_commanded", &m.max_u_commanded),
+        ("limit", &m.limit),
+    ]
+}
+
+fn monitor_dict<'py>(py: Python<'py>, r: &MonitorReport) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("t", convert::slice_array(py, &r.t))?;
+    d.set_item("v_l", convert::slice_array(py, &r.v_l))?;
+    d.set_item("p", convert::slice_array(py, &r.p))?;
+    d.set_item("nd_norm", convert::slice_array(py, &r.nd_norm))?;
+    d.set_item("nd_dot_norm", convert::slice_array(py, &r.nd_dot_norm))?;
+    d.set_item("tolerance", r.tolerance)?;
+    d.set_item("p_min", r.p_min.0)?;
+    d.set_item("p_min_t", r.p_min.1)?;
+    d.set_item("p_nonnegative", r.p_nonnegative)?;
+    d.set_item("v_increase_max", r.v_increase_max.0)?;
+    d.set_item("v_increase_max_t", r.v_increase_max.1)?;
+    d.set_item("v_increases", r.v_increases)?;
+    d.set_item("first_v_increase", r.first_v_increase)?;
+    d.set_item("v_non_increasing", r.v_non_increasing)?;
+    d.set_item("m_lower", r.measured_bounds.m_lower)?;
+    d.set_item("zeta_nd1", r.measured_bounds.zeta_nd1)?;
+    d.set_item("zeta_nd2", r.measured_bounds.zeta_nd2)?;
+    d.set_item("zeta", r.zeta)?;
+    d.set_item(
+        "conditions",
+        r.conditions.map(|inner| ConditionReport { inner }),
+    )?;
+    d.set_item("consistent", r.consistent())?;
+    Ok(d)
+}
+
+impl SimResult {
+    fn signal<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let log = &self.inner.log;
+        convert::flat_to_array2(py, log.signal(name).unwrap_or(&[]), log.dof)
+    }
+}
+
+#[pymethods]
+impl SimResult {
+    /// Sample times (s), shape (samples,).
+    #[getter]
+    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        convert::slice_array(py, &self.inner.log.t)
+    }
+    /// Number of joints.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.inner.log.dof
+    }
+    /// True positions q (rad), shape (samples, n).
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.signal(py, "q")
+    }
+    /// True velocities (rad/s), shape (samples, n).
+    #[getter]
+    fn qdot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.signal(py, "qdot")
+    }
+    /// Desired positions, shape (samples, n).
+    #[getter]
+    fn qd<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.signal(py, "qd")
+    }
+    /// Desired velocities, shape (samples, n).
+    #[getter]
+    fn qd_dot<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.signal(py, "qd_dot")
+    }
+    /// Tracking error e1 = qd - q (6), shape (samples, n).
+    #[getter]
+    fn e1<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.signal(py, "e1")
+    }
+    /// Filtered error e2 (7), shape (samples, n).
+    #[getter]
+    fn e2<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.signal(py, "e2")
+    }
+    /// Applied torque (N m), shape (samples, n).
+    #[getter]
+    fn u<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.signal(py, "u")
+    }
+    /// Commanded torque (N m), shape (samples, n).
+    #[getter]
+    fn u_commanded<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.signal(py, "u_commanded")
+    }
+    /// Controller state w = Tanh(v), shape (samples, n).
+    #[getter]
+    fn w<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.signal(py, "w")
+    }
+    /// Controller state s = Tanh(ef), shape (samples, n).
+    #[getter]
+    fn s<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        self.signal(py, "s")
+    }
+    /// Every logged signal by name (q, qdot, qd, qd_dot, e1, e2, u, u_commanded, w, s).
+    #[getter]
+    fn signals<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for name in SIGNALS {
+            d.set_item(name, self.signal(py, name)?)?;
+        }
+        Ok(d)
+    }
+    /// The torque bound gamma1 (N m) per joint, shape (n,).
+    #[getter]
+    fn limit<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        convert::slice_array(py, &self.inner.metrics.limit)
+    }
+    /// Tracking and torque metrics: rms_e1, max_e1, max_e1_overall, window_start,
+    /// saturation_share, last_saturated (None if never), control_energy, bound_violations,
+    /// samples, and per joint rms_e1_joint, max_e1_joint, max_u, max_u_commanded, limit.
+    #[getter]
+    fn metrics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        metrics_dict(py, &self.inner.metrics)
+    }
+    /// The Lyapunov monitor's report (None when disabled): arrays t, v_l (V_L, eq. 31),
+    /// p (P, eq. 29), nd_norm, nd_dot_norm; p_min, p_nonnegative, v_increases,
+    /// v_non_increasing, the measured bounds m_lower, zeta_nd1, zeta_nd2, zeta, the
+    /// `conditions` (a ConditionReport or None) and `consistent`.
+    #[getter]
+    fn monitor<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        self.inner
+            .monitor
+            .as_ref()
+            .map(|r| monitor_dict(py, r))
+            .transpose()
+    }
+    /// The simulated duration (s).
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+    /// The log as CSV, exactly as `satrise run` writes `log.csv`.
+    fn to_csv(&self) -> String {
+        self.inner.log.to_csv()
+    }
+    /// The summary table `satrise run` prints.
+    #[pyo3(signature = (name="python"))]
+    fn summary(&self, name: &str) -> String {
+        satrise_sim::cli::summary(name, &self.inner)
+    }
+    fn __len__(&self) -> usize {
+        self.inner.log.len()
+    }
+    fn __repr__(&self) -> String {
+        let m = &self.inner.metrics;
+        format!(
+            "SimResult(samples={}, dof={}, duration={:?}, rms_e1={:.3e}, max_e1_overall={:.3e}, max_u={:?}, limit={:?}, saturation_share={:.4})",
+            self.inner.log.len(),
+            self.inner.log.dof,
+            self.duration,
+            m.rms_e1,
+            m.max_e1_overall,
+            m.max_u,
+            m.limit,
+            m.saturation_share
+        )
+    }
+}
+
+/// Prints `done/total` to stderr (from any thread).
+fn report_progress(done: usize, total: usize) {
+    let mut err = std::io::stderr().lock();
+    let _ = write!(err, "\rsweep: {done}/{total} runs");
+    if done == total {
+        let _ = writeln!(err);
+    }
+}
+
+fn run_built(built: &mut Built) -> Result<RustResult, ScenarioError> {
+    built.run(&mut |_| {})
+}
+
+/// Runs a scenario (a dict with the TOML file's structure, a path to a TOML file, or None
+/// for the default scenario) with dotted-key overrides, e.g.
+/// `simulate(None, **{"controller.beta": 3.0})` or `simulate(controller__beta=3.0)`; an
+/// override of None removes the key. The run releases the GIL.
+///
+/// # Errors
+/// `ScenarioError` (or `UrdfError`) for a scenario that cannot be built and
+/// `SimulationError` (with `.t` and `.signal`) for a run that fails.
+#[pyfunction]
+#[pyo3(signature = (scenario=None, **overrides))]
+pub fn simulate(
+    py: Python<'_>,
+    scenario: Option<&Bound<'_, PyAny>>,
+    overrides: Option<&Bound<'_, PyDict>>,
+) -> PyResult<SimResult> {
+    let mut src = scenario::source(py, scenario)?;
+    src.apply(py, overrides)?;
+    let mut built = src.build(py)?;
+    let duration = built.options.duration;
+    let result = py.detach(|| run_built(&mut built));
+    match result {
+        Ok(inner) => Ok(SimResult { inner, duration }),
+        Err(e) => Err(errors::scenario(py, &e)),
+    }
+}
+
+/// The grid's runs: `(values per key, source)` in `itertools.product` order (last key
+/// fastest).
+type GridRuns<'py> = (Vec<String>, Vec<Vec<Bound<'py, PyAny>>>, Vec<Source>);
+
+fn grid_sources<'py>(
+    py: Python<'py>,
+    base: &Source,
+    grid: &Bound<'py, PyDict>,
+) -> PyResult<GridRuns<'py>> {
+    let mut keys = Vec::new();
+    let mut axes: Vec<Vec<Bound<'py, PyAny>>> = Vec::new();
+    for (k, v) in grid.iter() {
+        let key: String = k.extract().map_err(|_| {
+            errors::new_err(py, errors::Kind::Scenario, "grid keys must be strings")
+        })?;
+        let values: Vec<Bound<'py, PyAny>> = if v.hasattr("tolist")? && v.hasattr("dtype")? {
+            v.call_method0("tolist")?
+                .try_iter()?
+                .collect::<PyResult<_>>()?
+        } else if v.is_instance_of::<PyList>() || v.is_instance_of::<pyo3::types::PyTuple>() {
+            v.try_iter()?.collect::<PyResult<_>>()?
+        } else {
+            return Err(errors::input(
+                py,
+                format!(
+                    "grid[{key:?}] must be a list of values, got {}",
+                    convert::type_name(&v)
+                ),
+            ));
+        };
+        if values.is_empty() {
+            return Err(errors::input(py, format!("grid[{key:?}] is empty")));
+        }
+        keys.push(key);
+        axes.push(values);
+    }
+    let total: usize = axes.iter().map(Vec::len).product();
+    let mut rows: Vec<Vec<Bound<'py, PyAny>>> = Vec::with_capacity(total);
+    let mut sources = Vec::with_capacity(total);
+    for idx in 0..total {
+        let mut rest = idx;
+        let mut row = vec![None; axes.len()];
+        for (a, axis) in axes.iter().enumerate().rev() {
+            let len = axis.len().max(1);
+            if let (Some(slot), Some(v)) = (row.get_mut(a), axis.get(rest % len)) {
+                *slot = Some(v.clone());
+            }
+            rest /= len;
+        }
+        let row: Vec<Bound<'py, PyAny>> = row.into_iter().flatten().collect();
+        let mut src = base.clone();
+        for (key, v) in keys.iter().zip(row.iter()) {
+            let new = scenario::to_toml(py, v, key)?;
+            scenario::set_dotted(py, &mut src.value, key, new)?;
+        }
+        rows.push(row);
+        sources.push(src);
+    }
+    Ok((keys, rows, sources))
+}
+
+/// Runs many scenarios in parallel (rayon, GIL released) and returns a table: a dict of
+/// NumPy columns, one row per run, in input order. Either `scenarios`, a list of scenarios
+/// (dicts, TOML paths or None), or a `base` scenario with a `grid` of dotted keys to lists
+/// of values (every combination, last key fastest; each key becomes a column). Columns:
+/// `index`, the grid keys, `error` (None, or the message of a failed run, whose metrics are
+/// NaN), the scalar metrics, per-joint metrics as `name_i`, and the monitor's `p_min`,
+/// `v_increases`, `p_nonnegative`, `v_non_increasing`, `consistent`. Each run equals a
+/// sequential `simulate` of the same scenario exactly.
+///
+/// # Errors
+/// `InputError` for bad arguments, `ScenarioError`/`UrdfError` (naming the run) for a
+/// scenario that cannot be built; failed runs are reported in the `error` column.
+#[pyfunction]
+#[pyo3(signature = (scenarios=None, *, base=None, grid=None, progress=false))]
+pub fn sweep<'py>(
+    py: Python<'py>,
+    scenarios: Option<&Bound<'py, PyAny>>,
+    base: Option<&Bound<'py, PyAny>>,
+    grid: Option<&Bound<'py, PyDict>>,
+    progress: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (keys, rows, sources) = match (scenarios.filter(|s| !s.is_none()), grid) {
+        (Some(_), Some(_)) => {
+            return Err(errors::input(
+                py,
+                "pass either scenarios=[...] or base=... with grid={...}, not both",
+            ));
+        }
+        (Some(list), None) => {
+            if !(list.is_instance_of::<PyList>() || list.is_instance_of::<pyo3::types::PyTuple>()) {
+                return Err(errors::input(
+                    py,
+                    format!("scenarios must be a list, got {}", convert::type_name(list)),
+                ));
+            }
+            let mut sources = Vec::new();
+            for item in list.try_iter()? {
+                let item = item?;
+                sources.push(scenario::source(py, Some(&item))?);
+            }
+            (Vec::new(), Vec::new(), sources)
+        }
+        (None, Some(grid)) => {
+            let base = scenario::source(py, base)?;
+            grid_sources(py, &base, grid)?
+        }
+        (None, None) => {
+            return Err(errors::input(
+                py,
+                "sweep needs scenarios=[...] or base=... with grid={...}",
+            ));
+        }
+    };
+    // Build every run first, so that a bad scenario raises before anything runs.
+    let mut built = sources
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            s.build(py).map_err(|e| {
+                let msg = format!("run {i}: {}", e.value(py));
+                let kind = if e.is_instance_of::<pyo3::exceptions::PyValueError>(py) {
+                    errors::Kind::Scenario
+                } else {
+                    errors::Kind::Urdf
+                };
+                errors::new_err(py, kind, msg)
+            })
+        })
+        .collect::<PyResult<Vec<Built>>>()?;
+    let total = built.len();
+    let done = AtomicUsize::new(0);
+    let results: Vec<Result<RustResult, ScenarioError>> = py.detach(|| {
+        built
+            .par_iter_mut()
+            .map(|b| {
+                let r = run_built(b);
+                if progress {
+                    report_progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                }
+                r
+            })
+            .collect()
+    });
+    table(py, &keys, &rows, &results)
+}
+
+/// The monitor's columns (NaN or false for runs that failed or had no monitor).
+fn monitor_columns(
+    py: Python<'_>,
+    out: &Bound<'_, PyDict>,
+    results: &[Result<RustResult, ScenarioError>],
+) -> PyResult<()> {
+    let mon = |f: &dyn Fn(&MonitorReport) -> f64| -> Vec<f64> {
+        results
+            .iter()
+            .map(|r| {
+                r.as_ref()
+                    .ok()
+                    .and_then(|r| r.monitor.as_ref())
+                    .map_or(f64::NAN, f)
+            })
+            .collect()
+    };
+    out.set_item("p_min", PyArray1::from_vec(py, mon(&|m| m.p_min.0)))?;
+    out.set_item(
+        "v_increases",
+        PyArray1::from_vec(py, mon(&|m| m.v_increases as f64)),
+    )?;
+    let flag = |f: &dyn Fn(&MonitorReport) -> bool| -> Vec<bool> {
+        results
+            .iter()
+            .map(|r| {
+                r.as_ref()
+                    .ok()
+                    .and_then(|r| r.monitor.as_ref())
+                    .is_some_and(f)
+            })
+            .collect()
+    };
+    out.set_item(
+        "p_nonnegative",
+        PyArray1::from_vec(py, flag(&|m| m.p_nonnegative)),
+    )?;
+    out.set_item(
+        "v_non_increasing",
+        PyArray1::from_vec(py, flag(&|m| m.v_non_increasing)),
+    )?;
+    out.set_item(
+        "consistent",
+        PyArray1::from_vec(py, flag(&MonitorReport::consistent)),
+    )?;
+    Ok(())
+}
+
+/// A metric of one run.
+type Column = dyn Fn(&RustResult) -> f64;
+
+fn table<'py>(
+    py: Python<'py>,
+    keys: &[String],
+    rows: &[Vec<Bound<'py, PyAny>>],
+    results: &[Result<RustResult, ScenarioError>],
+) -> PyResult<Bound<'py, PyDict>> {
+    let np = py.import("numpy")?;
+    let out = PyDict::new(py);
+    let n_runs = results.len();
+    out.set_item(
+        "index",
+        PyArray1::from_vec(
+            py,
+            (0..n_runs)
+                .map(|i| i64::try_from(i).unwrap_or(i64::MAX))
+                .collect::<Vec<i64>>(),
+        ),
+    )?;
+    for (k, key) in keys.iter().enumerate() {
+        let col = PyList::new(py, rows.iter().filter_map(|r| r.get(k)))?;
+        out.set_item(key, np.call_method1("asarray", (col,))?)?;
+    }
+    let errors_col = PyList::new(
+        py,
+        results
+            .iter()
+            .map(|r| r.as_ref().err().map(ToString::to_string)),
+    )?;
+    out.set_item("error", np.call_method1("array", (errors_col, "object"))?)?;
+    let ok = |f: &dyn Fn(&RustResult) -> f64| -> Vec<f64> {
+        results
+            .iter()
+            .map(|r| r.as_ref().map_or(f64::NAN, f))
+            .collect()
+    };
+    let scalar: [(&str, &Column); 9] = [
+        ("rms_e1", &|r| r.metrics.rms_e1),
+        ("max_e1", &|r| r.metrics.max_e1),
+        ("max_e1_overall", &|r| r.metrics.max_e1_overall),
+        ("window_start", &|r| r.metrics.window_start),
+        ("saturation_share", &|r| r.metrics.saturation_share),
+        ("last_saturated", &|r| {
+            r.metrics.last_saturated.unwrap_or(f64::NAN)
+        }),
+        ("control_energy", &|r| r.metrics.control_energy),
+        ("bound_violations", &|r| r.metrics.bound_violations as f64),
+        ("samples", &|r| r.metrics.samples as f64),
+    ];
+    for (name, f) in scalar {
+        out.set_item(name, PyArray1::from_vec(py, ok(f)))?;
+    }
+    let dof = results
+        .iter()
+        .filter_map(|r| r.as_ref().ok().map(|r| r.log.dof))
+        .max()
+        .unwrap_or(0);
+    for j in 0..dof {
+        for (k, name) in [
+            "rms_e1_joint",
+            "max_e1_joint",
+            "max_u",
+            "max_u_commanded",
+            "limit",
+        ]
+        .iter()
+        .enumerate()
+        {
+            let col = ok(&|r| {
+                per_joint_metrics(&r.metrics)
+                    .get(k)
+                    .and_then(|(_, v)| v.get(j))
+                    .copied()
+                    .unwrap_or(f64::NAN)
+            });
+            out.set_item(format!("{name}_{j}"), PyArray1::from_vec(py, col))?;
+        }
+    }
+    monitor_columns(py, &out, results)?;
+    Ok(out)
+}
+
+/// `satrise ARGS...`: the Rust CLI's `main_with`, run with the GIL released. Returns the exit
+/// code and what it wrote to stdout and stderr.
+#[pyfunction]
+pub fn cli_main(py: Python<'_>, args: Vec<String>) -> (i32, String, String) {
+    py.detach(|| {
+        let mut out = Vec::new();
+        let mut err = Vec::new();
+        let code = satrise_sim::cli::main_with(args, &mut out, &mut err);
+        (
+            code,
+            String::from_utf8_lossy(&out).into_owned(),
+            String::from_utf8_lossy(&err).into_owned(),
+        )
+    })
+}

@@ -1,0 +1,87 @@
+# %% [markdown]
+# # satrise walkthrough
+#
+# Design gains for a torque-limited two-link arm, check the paper's sufficient conditions,
+# step the controller by hand, simulate the closed loop, and plot it.
+# Run as a script (`python examples/walkthrough.py OUT_DIR`) or cell by cell (`# %%`).
+
+# %%
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import numpy as np  # noqa: E402
+
+import satrise  # noqa: E402
+from satrise import plot  # noqa: E402
+
+out_dir = Path(sys.argv[1] if len(sys.argv) > 1 else "out")
+out_dir.mkdir(parents=True, exist_ok=True)
+
+# %% [markdown]
+# ## 1. Design gains from the torque limits and the plant bounds
+# `m_lower` bounds the eigenvalues of M(q) from below; zeta_Nd1 and zeta_Nd2 bound the
+# lumped uncertainty and its derivative (eq. 22).
+
+# %%
+arm = satrise.TwoLinkArm()
+qs = np.random.default_rng(0).uniform(-np.pi, np.pi, size=(200, 2))
+m_lower = min(np.linalg.eigvalsh(arm.mass_matrix(q)).min() for q in qs)
+design = satrise.design_gains([30.0, 8.0], m_lower=m_lower, zeta_nd1=6.0, zeta_nd2=40.0)
+print(design)
+
+# %% [markdown]
+# ## 2. Check conditions (25)-(26) for the designed gains, and for hand-picked ones
+
+# %%
+report = satrise.check_conditions(design.gains, m_lower=m_lower, zeta_nd1=6.0, zeta_nd2=40.0, zeta=design.zeta)
+assert report.all_hold
+hand = satrise.Gains(4.0, 1.0, 20.0, [30.0, 8.0], 20.0, 2.0)
+print(satrise.check_conditions(hand, m_lower=m_lower, zeta_nd1=6.0, zeta_nd2=40.0, zeta=design.zeta))
+
+# %% [markdown]
+# ## 3. Step the controller by hand against the arm's model
+
+# %%
+ctrl = satrise.Controller(design.gains)
+q, qdot = np.array([0.5, -0.5]), np.zeros(2)
+u = ctrl.update(q, qdot, np.zeros(2), np.zeros(2), arm.mass_matrix(q), arm.mass_matrix_dot(q, qdot), 1e-3)
+assert np.all(np.abs(u) <= design.gains.gamma1)
+print("first torque", u, "mode", ctrl.mode)
+
+# %% [markdown]
+# ## 4. Simulate the default scenario with the designed gains
+
+# %%
+g = design.gains
+result = satrise.simulate(
+    **{
+        "simulation.duration": 8.0,
+        "controller.alpha1": g.alpha1,
+        "controller.alpha2": g.alpha2,
+        "controller.alpha3": g.alpha3,
+        "controller.gamma2": g.gamma2,
+        "controller.beta": g.beta,
+    }
+)
+print(result)
+print(result.summary("walkthrough"))
+
+# %% [markdown]
+# ## 5. A small sweep over beta (parallel, in Rust)
+
+# %%
+table = satrise.sweep(grid={"simulation.duration": [4.0], "controller.beta": [0.5, 1.0, 2.0, 4.0]})
+for beta, rms in zip(table["controller.beta"], table["rms_e1"]):
+    print(f"beta = {beta:4.1f}: RMS |e1| = {rms:.3e} rad")
+
+# %% [markdown]
+# ## 6. Plot
+
+# %%
+paths = plot.save_all(result, out_dir)
+print("wrote", *paths)
