@@ -116,6 +116,10 @@ pub enum PlantSpec {
         fs: Option<[f64; 2]>,
         /// k of `tanh(k q')`, s/rad.
         friction_sharpness: Option<f64>,
+        /// Build the same arm as a URDF robot (our RNEA/CRBA dynamics; required for
+        /// `simulation.engine = "rapier"`), see [`crate::robot::synthetic::two_link_urdf`].
+        #[serde(default)]
+        urdf: bool,
     },
     /// A pendulum (uniform rod).
     Pendulum {
@@ -663,6 +667,42 @@ fn vector(key: &str, v: Option<&Vec<f64>>, n: usize) -> Result<DVector<f64>, Sce
 }
 
 impl PlantSpec {
+    /// The URDF text and loader options of a generated robot: a `two_link` arm with
+    /// `urdf = true` or a `synthetic_arm`; `None` for other kinds.
+    pub fn urdf_text(&self) -> Option<(String, ModelOptions)> {
+        match self {
+            Self::TwoLink {
+                p1,
+                p2,
+                p3,
+                fd,
+                fs,
+                friction_sharpness,
+                urdf: true,
+            } => {
+                let d = TwoLinkArm::default();
+                let arm = TwoLinkArm {
+                    p1: p1.unwrap_or(d.p1),
+                    p2: p2.unwrap_or(d.p2),
+                    p3: p3.unwrap_or(d.p3),
+                    fd: fd.unwrap_or(d.fd),
+                    fs: fs.unwrap_or(d.fs),
+                    friction_sharpness: friction_sharpness.unwrap_or(d.friction_sharpness),
+                };
+                let options = ModelOptions {
+                    friction_sharpness: arm.friction_sharpness,
+                    ..ModelOptions::default()
+                };
+                crate::robot::synthetic::two_link_urdf(&arm).map(|x| (x, options))
+            }
+            Self::SyntheticArm { dof } => Some((
+                crate::robot::synthetic::serial_arm_urdf(*dof),
+                ModelOptions::default(),
+            )),
+            _ => None,
+        }
+    }
+
     /// Builds the plant; relative paths are resolved against `base`.
     ///
     /// # Errors
@@ -676,6 +716,7 @@ impl PlantSpec {
                 fd,
                 fs,
                 friction_sharpness,
+                urdf,
             } => {
                 let d = TwoLinkArm::default();
                 let arm = TwoLinkArm {
@@ -701,7 +742,19 @@ impl PlantSpec {
                         "two_link needs p1, p2, p3 > 0 with p1 p2 > (p2 + p3)^2 (M positive definite) and friction >= 0",
                     ));
                 }
-                AnyPlant::TwoLink(arm)
+                if *urdf {
+                    let (xml, options) = self.urdf_text().ok_or_else(|| {
+                        invalid(
+                            "plant",
+                            "these two_link parameters admit no URDF arm (p1 - p2 - m2 l1^2 <= 0)",
+                        )
+                    })?;
+                    AnyPlant::Urdf(
+                        UrdfPlant::from_urdf_str(&xml, &options).map_err(ScenarioError::Robot)?,
+                    )
+                } else {
+                    AnyPlant::TwoLink(arm)
+                }
             }
             Self::Pendulum {
                 length,
@@ -985,13 +1038,13 @@ impl Scenario {
                         .map_err(|e| invalid("simulation.engine", e.to_string()))?,
                 )
             }
-            (EngineSpec::Rapier, PlantSpec::SyntheticArm { dof }) => Some(
-                RapierPlant::from_urdf_str(
-                    &crate::robot::synthetic::serial_arm_urdf(*dof),
-                    &ModelOptions::default(),
+            (EngineSpec::Rapier, spec) if spec.urdf_text().is_some() => {
+                let (xml, options) = spec.urdf_text().unwrap_or_default();
+                Some(
+                    RapierPlant::from_urdf_str(&xml, &options)
+                        .map_err(|e| invalid("simulation.engine", e.to_string()))?,
                 )
-                .map_err(|e| invalid("simulation.engine", e.to_string()))?,
-            ),
+            }
             (EngineSpec::Rapier, _) => {
                 return Err(invalid(
                     "simulation.engine",

@@ -40,3 +40,31 @@ pub fn serial_arm_urdf(dof: usize) -> String {
     s.push_str("</robot>\n");
     s
 }
+
+/// The planar two-link direct-drive arm of [`crate::plants::TwoLinkArm`] as URDF: two links
+/// rotating about parallel vertical axes (gravity along the axes, so `G = 0`), with masses,
+/// centres of mass and inertias chosen so that `M(q)` equals the arm's
+/// `[[p1 + 2 p3 c2, p2 + p3 c2], [p2 + p3 c2, p2]]` (`l1 = 0.5` m, `lc2 = 0.2` m; link 1's
+/// inertia absorbs the rest of `p1`), and the viscous friction `fd` and Coulomb level `fs` in
+/// `<dynamics>`. Returns `None` when the parameters admit no such arm (`p1 - p2 - m2 l1^2`
+/// must stay positive).
+pub fn two_link_urdf(arm: &crate::plants::TwoLinkArm) -> Option<String> {
+    let l1 = 0.5;
+    let lc2 = 0.2;
+    let m2 = arm.p3 / (l1 * lc2);
+    let i2 = arm.p2 - m2 * lc2 * lc2;
+    let i1 = arm.p1 - arm.p2 - m2 * l1 * l1;
+    if !(i1 > 0.0 && i2 > 0.0 && m2 > 0.0) {
+        return None;
+    }
+    let [fd1, fd2] = arm.fd;
+    let [fs1, fs2] = arm.fs;
+    let mut s = String::from(
+        "<?xml version=\"1.0\"?>\n<robot name=\"two_link_arm\">\n  <link name=\"base\"/>\n",
+    );
+    let _ = write!(
+        s,
+        "  <link name=\"link1\">\n    <inertial>\n      <origin xyz=\"0 0 0\"/>\n      <mass value=\"1.0\"/>\n      <inertia ixx=\"{i1}\" ixy=\"0\" ixz=\"0\" iyy=\"{i1}\" iyz=\"0\" izz=\"{i1}\"/>\n    </inertial>\n  </link>\n  <link name=\"link2\">\n    <inertial>\n      <origin xyz=\"{lc2} 0 0\"/>\n      <mass value=\"{m2}\"/>\n      <inertia ixx=\"{i2}\" ixy=\"0\" ixz=\"0\" iyy=\"{i2}\" iyz=\"0\" izz=\"{i2}\"/>\n    </inertial>\n  </link>\n  <joint name=\"shoulder\" type=\"continuous\">\n    <parent link=\"base\"/>\n    <child link=\"link1\"/>\n    <axis xyz=\"0 0 1\"/>\n    <dynamics damping=\"{fd1}\" friction=\"{fs1}\"/>\n  </joint>\n  <joint name=\"elbow\" type=\"continuous\">\n    <parent link=\"link1\"/>\n    <child link=\"link2\"/>\n    <origin xyz=\"{l1} 0 0\"/>\n    <axis xyz=\"0 0 1\"/>\n    <dynamics damping=\"{fd2}\" friction=\"{fs2}\"/>\n  </joint>\n</robot>\n"
+    );
+    Some(s)
+}
