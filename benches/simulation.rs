@@ -53,7 +53,7 @@ fn seven_dof(c: &mut Criterion) {
             unreachable!("the 7-DoF scenario builds");
         };
         g.bench_function(name, |b| {
-            b.iter(|| black_box(built.run(&mut |_| {}).is_ok()))
+            b.iter(|| black_box(built.run(&mut |_| {}).is_ok()));
         });
     }
     g.finish();

@@ -259,6 +259,7 @@ impl TwoLinkArm {
             fd,
             fs,
             friction_sharpness,
+            urdf: false,
         };
         let inner = spec
             .build(Path::new("."))
