@@ -60,6 +60,10 @@ pub struct GainsArgs {
     /// Safety factor on the estimated bounds (with --scenario).
     #[arg(long, default_value_t = 1.2)]
     pub safety: f64,
+    /// With --scenario on a URDF robot: take gamma1 from the URDF's effort limits (the
+    /// actuators' ratings) instead of the scenario's controller.
+    #[arg(long)]
+    pub effort_limits: bool,
     /// Torque limits gamma1 per joint, comma-separated (N m).
     #[arg(long, value_delimiter = ',')]
     pub gamma1: Vec<f64>,
@@ -394,6 +398,7 @@ fn write_plots(r: &SimResult, dir: &Path) -> Result<Vec<PathBuf>, String> {
 fn scenario_bounds(
     path: &Path,
     safety: f64,
+    effort_limits: bool,
 ) -> Result<(Bounds<f64>, Option<DVector<f64>>), String> {
     use crate::bounds::{estimate_m_lower, estimate_nd_bounds};
     use crate::plant::Plant;
@@ -428,17 +433,30 @@ fn scenario_bounds(
         zeta_nd1: z1 * s,
         zeta_nd2: z2 * s,
     };
-    let gamma1 = built
-        .controller
-        .satrise()
-        .map(|c| c.gains().gamma1().clone());
+    let gamma1 = if effort_limits {
+        let crate::any_plant::AnyPlant::Urdf(robot) = &built.plant else {
+            return Err("--effort-limits needs a URDF plant".into());
+        };
+        let limits = robot.model().effort_limits();
+        let names = robot.model().joint_names();
+        let mut g = DVector::zeros(limits.len());
+        for ((gi, limit), name) in g.iter_mut().zip(limits).zip(names) {
+            *gi = limit.ok_or_else(|| format!("joint {name} has no effort limit in the URDF"))?;
+        }
+        Some(g)
+    } else {
+        built
+            .controller
+            .satrise()
+            .map(|c| c.gains().gamma1().clone())
+    };
     Ok((bounds, gamma1))
 }
 
 fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
     let (estimated, scenario_gamma1) = match &a.scenario {
         Some(p) => {
-            let (b, g) = scenario_bounds(p, a.safety)?;
+            let (b, g) = scenario_bounds(p, a.safety, a.effort_limits)?;
             let _ = writeln!(
                 out,
                 "estimated from {} (safety {}): m_lower = {:.4}, zeta_Nd1 = {:.3}, zeta_Nd2 = {:.3}",

@@ -135,3 +135,21 @@ fn gains_subcommand_estimates_bounds_from_a_scenario() {
     assert_ne!(code, 0);
     assert!(err.contains("--m-lower is required"), "{err}");
 }
+
+#[test]
+fn gains_take_the_urdf_effort_limits_as_torque_bounds() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/synthetic_arm_7dof.toml"
+    );
+    let (code, out, err) = cli(&["gains", "--scenario", path, "--effort-limits"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("gamma1 = [90.0, 80.0, 70.0, 60.0, 50.0, 40.0, 30.0]"),
+        "{out}"
+    );
+    let two_link = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/default.toml");
+    let (code, _, err) = cli(&["gains", "--scenario", two_link, "--effort-limits"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--effort-limits needs a URDF plant"), "{err}");
+}
