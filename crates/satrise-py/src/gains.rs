@@ -322,6 +322,24 @@ pub fn check_conditions(
         .map_err(|e| errors::gain(py, e))
 }
 
+/// The largest `V_L' / V_L` (1/s) over directions at the origin for `gains` on one joint of
+/// constant `inertia` (kg m^2) without Coriolis, gravity or friction; the worst joint's
+/// `gamma1`. Positive: the paper's `V_L` (31) increases at states arbitrarily close to the
+/// origin whatever `beta`, trajectory or disturbance, so (25)-(26) do not make it decrease.
+///
+/// # Errors
+/// `InputError` unless `inertia` is finite and `> 0`.
+#[pyfunction]
+pub fn lyapunov_origin_rate(py: Python<'_>, gains: &Gains, inertia: f64) -> PyResult<f64> {
+    if !(inertia.is_finite() && inertia > 0.0) {
+        return Err(errors::input(
+            py,
+            format!("inertia must be finite and > 0, got {inertia}"),
+        ));
+    }
+    Ok(satrise_sim::lyapunov::origin_rate_of(&gains.inner, inertia))
+}
+
 /// The result of `design_gains`: gains satisfying (25)-(26), the zeta used and the report.
 #[pyclass(module = "satrise._satrise", name = "Design", frozen)]
 #[derive(Debug, Clone)]

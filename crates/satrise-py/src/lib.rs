@@ -32,6 +32,7 @@ fn _satrise(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<gains::Design>()?;
     m.add_function(wrap_pyfunction!(gains::check_conditions, m)?)?;
     m.add_function(wrap_pyfunction!(gains::design_gains, m)?)?;
+    m.add_function(wrap_pyfunction!(gains::lyapunov_origin_rate, m)?)?;
     m.add_class::<controller::Controller>()?;
     m.add_class::<plants::Plant>()?;
     m.add_class::<plants::TwoLinkArm>()?;

@@ -205,8 +205,9 @@ impl Plant {
                 p.p1, p.p2, p.p3, p.fd, p.fs, p.friction_sharpness
             ),
             AnyPlant::Pendulum(p) => format!(
-                "Pendulum(mass={:?}, com_distance={:?}, inertia={:?}, viscous={:?}, coulomb={:?})",
-                p.mass, p.com_distance, p.inertia, p.viscous, p.coulomb
+                "Pendulum(mass={:?}, com_distance={:?}, inertia={:?}, gravity={:?}, viscous={:?}, \
+                 coulomb={:?})",
+                p.mass, p.com_distance, p.inertia, p.gravity, p.viscous, p.coulomb
             ),
             AnyPlant::NLink(p) => format!(
                 "NLinkArm(dof={}, gravity={:?})",
@@ -268,23 +269,25 @@ impl TwoLinkArm {
     }
 }
 
-/// A 1-DoF pendulum: a uniform rod of `length` (m) and `mass` (kg) under gravity, with
-/// viscous (N m s) and Coulomb (N m) friction.
+/// A 1-DoF pendulum: a uniform rod of `length` (m) and `mass` (kg) under `gravity` (m/s^2;
+/// 0 for a rotary joint on a vertical axis), with viscous (N m s) and Coulomb (N m) friction.
 #[pyclass(module = "satrise._satrise", name = "Pendulum", extends = Plant, frozen)]
 #[derive(Debug)]
 pub struct Pendulum;
 
 #[pymethods]
 impl Pendulum {
-    /// Raises `InputError` unless `length > 0`, `mass > 0` and friction is finite, `>= 0`.
+    /// Raises `InputError` unless `length > 0`, `mass > 0`, friction is finite and `>= 0`
+    /// and gravity is finite.
     #[new]
-    #[pyo3(signature = (length, mass, *, viscous=0.0, coulomb=0.0))]
+    #[pyo3(signature = (length, mass, *, viscous=0.0, coulomb=0.0, gravity=9.81))]
     fn py_new(
         py: Python<'_>,
         length: f64,
         mass: f64,
         viscous: f64,
         coulomb: f64,
+        gravity: f64,
     ) -> PyResult<PyClassInitializer<Self>> {
         if !(viscous.is_finite() && viscous >= 0.0 && coulomb.is_finite() && coulomb >= 0.0) {
             return Err(errors::input(
@@ -299,6 +302,7 @@ impl Pendulum {
             mass,
             viscous,
             coulomb,
+            gravity: Some(gravity),
         };
         let inner = spec
             .build(Path::new("."))

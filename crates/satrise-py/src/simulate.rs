@@ -70,6 +70,10 @@ fn monitor_dict<'py>(py: Python<'py>, r: &MonitorReport) -> PyResult<Bound<'py, 
     d.set_item("v_increases", r.v_increases)?;
     d.set_item("first_v_increase", r.first_v_increase)?;
     d.set_item("v_non_increasing", r.v_non_increasing)?;
+    d.set_item("v_increases_clamped", r.v_increases_clamped)?;
+    d.set_item("clamped_samples", r.clamped_samples)?;
+    d.set_item("m_upper", r.m_upper)?;
+    d.set_item("origin_rate", r.origin_rate)?;
     d.set_item("m_lower", r.measured_bounds.m_lower)?;
     d.set_item("zeta_nd1", r.measured_bounds.zeta_nd1)?;
     d.set_item("zeta_nd2", r.measured_bounds.zeta_nd2)?;
@@ -174,8 +178,10 @@ impl SimResult {
     }
     /// The Lyapunov monitor's report (None when disabled): arrays t, v_l (V_L, eq. 31),
     /// p (P, eq. 29), nd_norm, nd_dot_norm; p_min, p_nonnegative, v_increases,
-    /// v_non_increasing, the measured bounds m_lower, zeta_nd1, zeta_nd2, zeta, the
-    /// `conditions` (a ConditionReport or None) and `consistent`.
+    /// v_non_increasing, v_increases_clamped, clamped_samples, the measured bounds m_lower,
+    /// zeta_nd1, zeta_nd2, m_upper (largest eigenvalue of M seen), origin_rate (see
+    /// `lyapunov_origin_rate`), zeta, the `conditions` (a ConditionReport or None) and
+    /// `consistent`.
     #[getter]
     fn monitor<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         self.inner

@@ -60,6 +60,12 @@ def test_pendulum_gravity() -> None:
     # Uniform rod, angle from hanging down: G = m g l/2 sin(q).
     assert p.gravity([np.pi / 2])[0] == pytest.approx(2.0 * 9.81 * 0.5)
     np.testing.assert_array_equal(p.coriolis_matrix([0.1], [2.0]), [[0.0]])
+    moon = satrise.Pendulum(1.0, 2.0, gravity=1.62)
+    assert moon.gravity([np.pi / 2])[0] == pytest.approx(2.0 * 1.62 * 0.5)
+    assert "gravity=1.62" in repr(moon)
+    np.testing.assert_array_equal(satrise.Pendulum(1.0, 2.0, gravity=0.0).gravity([1.0]), [0.0])
+    with pytest.raises(satrise.InputError, match="gravity"):
+        satrise.Pendulum(1.0, 2.0, gravity=float("nan"))
 
 
 def test_urdf_from_file_and_string_agree(urdf_text: str, urdf_path: Path) -> None:

@@ -25,7 +25,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run a scenario (the embedded default without a file); print a summary, write
-    /// `log.csv` and SVG plots.
+    /// `log.csv`, `monitor.csv` (V_L and P) and SVG plots.
     Run {
         /// A scenario TOML file (default: the embedded default scenario).
         scenario: Option<PathBuf>,
@@ -215,9 +215,18 @@ fn run(
     let csv = dir.join("log.csv");
     std::fs::write(&csv, result.log.to_csv())
         .map_err(|e| format!("cannot write {}: {e}", csv.display()))?;
+    let mut written = vec![csv];
+    if let Some(mon) = &result.monitor {
+        let p = dir.join("monitor.csv");
+        std::fs::write(&p, mon.to_csv())
+            .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+        written.push(p);
+    }
     let plots = write_plots(&result, dir)?;
     let _ = write!(out, "{}", summary(&name, &result));
-    let _ = writeln!(out, "wrote {}", csv.display());
+    for p in written {
+        let _ = writeln!(out, "wrote {}", p.display());
+    }
     for p in plots {
         let _ = writeln!(out, "wrote {}", p.display());
     }
@@ -299,6 +308,19 @@ pub fn summary(name: &str, r: &SimResult) -> String {
                 "{:<40} {:>14}",
                 "  V_L increases (steps, first at s)",
                 format!("{} @ {t:.3}", mon.v_increases)
+            );
+        }
+        let _ = writeln!(
+            s,
+            "{:<40} {:>14}",
+            "  V_L'/V_L near e = 0, worst (1/s)",
+            format!("{:+.3e}", mon.origin_rate)
+        );
+        if mon.origin_rate > 0.0 {
+            let _ = writeln!(
+                s,
+                "    > 0: V_L can rise near the origin on M's range [{:.3}, {:.3}] (docs/lyapunov.md)",
+                mon.measured_bounds.m_lower, mon.m_upper
             );
         }
         let b = &mon.measured_bounds;

@@ -11,6 +11,8 @@
 //! * [`measurement`]: seeded noise, encoder quantisation, velocity estimation.
 //! * [`plot`]: a dependency-free SVG line-plot writer.
 //! * [`linalg`]: an in-place Cholesky solve used by the plants' forward dynamics.
+//! * [`monitor`]: `V_L` (31) and `P` (29) along a run; [`lyapunov`]: whether `V_L` can
+//!   decrease near the origin at all for given gains.
 
 pub mod any_plant;
 pub mod bounds;
@@ -22,6 +24,7 @@ pub mod external;
 pub mod integrator;
 pub mod linalg;
 pub mod log;
+pub mod lyapunov;
 pub mod measurement;
 pub mod metrics;
 pub mod monitor;

@@ -13,6 +13,11 @@
 //! `1e-4` s); `d'`, `d''` are analytic. `P` is integrated by parts as in the paper's Appendix
 //! (43), so that only continuous functions of `e2` are integrated (trapezoid rule between
 //! samples): the sgn term becomes `beta sum gamma1_i |e2_i|`, exact even when `e2` chatters.
+//!
+//! (25)-(26) make `P >= 0` but do not make `V_L` non-increasing: see [`crate::lyapunov`] and
+//! `docs/lyapunov.md`. The report carries [`MonitorReport::origin_rate`], the local analysis
+//! for the gains and the inertia range seen, so that a reported rise can be told apart from a
+//! numerical one.
 
 use nalgebra::{DMatrix, DVector, Dyn};
 use satrise_core::math::{ln_cosh, sech2_from_tanh};
@@ -20,6 +25,7 @@ use satrise_core::{Bounds, ConditionReport, Gains, State, check_conditions};
 
 use crate::bounds::NdEvaluator;
 use crate::disturbance::Disturbance;
+use crate::lyapunov::origin_rate_of;
 use crate::plant::Plant;
 use crate::trajectory::Trajectory;
 
@@ -71,6 +77,13 @@ pub struct MonitorReport {
     /// The bounds measured along the run: smallest eigenvalue of `M(q)` seen, max `||Nd||`,
     /// max `||Nd'||` (estimates of `m_lower`, zeta_Nd1, zeta_Nd2 for this run only).
     pub measured_bounds: Bounds<f64>,
+    /// Largest eigenvalue of `M(q)` seen along the run.
+    pub m_upper: f64,
+    /// [`crate::lyapunov::origin_rate_of`] for these gains at the smallest and the largest
+    /// eigenvalue of `M` seen, the larger of the two (the worst joint's `gamma1`). Positive
+    /// means `V_L` can increase near the origin whatever the run (exact for a constant-inertia
+    /// joint without Coriolis, gravity and friction, an indication otherwise).
+    pub origin_rate: f64,
     /// The zeta used for the conditions (the middle of the admissible interval when it
     /// exists).
     pub zeta: f64,
@@ -79,6 +92,23 @@ pub struct MonitorReport {
 }
 
 impl MonitorReport {
+    /// The series as CSV: a header `t,v_l,p,nd_norm,nd_dot_norm`, then one row per sample in
+    /// Rust's shortest round-trip number form.
+    pub fn to_csv(&self) -> String {
+        use core::fmt::Write as _;
+        let mut out = String::from("t,v_l,p,nd_norm,nd_dot_norm\n");
+        let rows = self
+            .t
+            .iter()
+            .zip(&self.v_l)
+            .zip(&self.p)
+            .zip(self.nd_norm.iter().zip(&self.nd_dot_norm));
+        for (((t, v), p), (nd, ndd)) in rows {
+            let _ = writeln!(out, "{t:?},{v:?},{p:?},{nd:?},{ndd:?}");
+        }
+        out
+    }
+
     /// Whether the run is consistent with the proof: conditions hold, `P >= 0`, `V_L`
     /// non-increasing (all within the tolerance).
     pub fn consistent(&self) -> bool {
@@ -106,6 +136,7 @@ pub struct LyapunovMonitor<W> {
     last_clamped: bool,
     p: f64,
     m_lower: f64,
+    m_upper: f64,
     report: MonitorReport,
 }
 
@@ -140,6 +171,7 @@ impl<W> LyapunovMonitor<W> {
             last_clamped: false,
             p: 0.0,
             m_lower: f64::INFINITY,
+            m_upper: 0.0,
             report: MonitorReport {
                 t: vec![],
                 v_l: vec![],
@@ -160,6 +192,8 @@ impl<W> LyapunovMonitor<W> {
                     zeta_nd1: 0.0,
                     zeta_nd2: 0.0,
                 },
+                m_upper: 0.0,
+                origin_rate: f64::NAN,
                 zeta: zeta_for(gains),
                 conditions: None,
             },
@@ -228,8 +262,9 @@ impl<W> LyapunovMonitor<W> {
             .mass_matrix(self.nd.workspace_mut(), q, &mut self.m);
         self.mr.gemv(1.0, &self.m, &self.r, 0.0);
         let rmr = self.r.dot(&self.mr);
-        let min_eig = self.m.clone().symmetric_eigenvalues().min();
-        self.m_lower = self.m_lower.min(min_eig);
+        let eig = self.m.clone().symmetric_eigenvalues();
+        self.m_lower = self.m_lower.min(eig.min());
+        self.m_upper = self.m_upper.max(eig.max());
         if let Some(prev) = self.last_pdot {
             let dt = t - self.report.t.last().copied().unwrap_or(t);
             self.p_integral += 0.5 * (prev + integrand) * dt;
@@ -282,6 +317,9 @@ impl<W> LyapunovMonitor<W> {
             zeta_nd1: max(&rep.nd_norm),
             zeta_nd2: max(&rep.nd_dot_norm),
         };
+        rep.m_upper = self.m_upper;
+        rep.origin_rate = origin_rate_of(&self.gains, self.m_lower)
+            .max(origin_rate_of(&self.gains, self.m_upper));
         rep.conditions = check_conditions(&self.gains, &rep.measured_bounds, rep.zeta, 0.5).ok();
         self.report
     }

@@ -133,6 +133,8 @@ pub enum PlantSpec {
         /// Coulomb friction level, N m.
         #[serde(default)]
         coulomb: f64,
+        /// Gravity, m/s^2 (default 9.81; 0 for a rotary joint on a vertical axis).
+        gravity: Option<f64>,
     },
     /// An n-link planar arm in a vertical plane (uniform rods).
     NLink {
@@ -637,6 +639,28 @@ pub struct Built {
     pub external: Option<RapierPlant>,
 }
 
+fn pendulum(
+    length: f64,
+    mass: f64,
+    viscous: f64,
+    coulomb: f64,
+    gravity: Option<f64>,
+) -> Result<Pendulum, ScenarioError> {
+    if !(length.is_finite() && length > 0.0 && mass.is_finite() && mass > 0.0) {
+        return Err(invalid("plant", "pendulum needs length > 0 and mass > 0"));
+    }
+    let mut p = Pendulum::uniform_rod(length, mass);
+    p.viscous = viscous;
+    p.coulomb = coulomb;
+    if let Some(g) = gravity {
+        if !g.is_finite() {
+            return Err(invalid("plant.gravity", "must be finite"));
+        }
+        p.gravity = g;
+    }
+    Ok(p)
+}
+
 fn invalid(key: &str, message: impl Into<String>) -> ScenarioError {
     ScenarioError::Invalid {
         key: key.into(),
@@ -761,15 +785,8 @@ impl PlantSpec {
                 mass,
                 viscous,
                 coulomb,
-            } => {
-                if !(length.is_finite() && *length > 0.0 && mass.is_finite() && *mass > 0.0) {
-                    return Err(invalid("plant", "pendulum needs length > 0 and mass > 0"));
-                }
-                let mut p = Pendulum::uniform_rod(*length, *mass);
-                p.viscous = *viscous;
-                p.coulomb = *coulomb;
-                AnyPlant::Pendulum(p)
-            }
+                gravity,
+            } => AnyPlant::Pendulum(pendulum(*length, *mass, *viscous, *coulomb, *gravity)?),
             Self::NLink { links, gravity } => {
                 let links = links
                     .iter()

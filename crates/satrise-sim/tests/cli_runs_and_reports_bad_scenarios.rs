@@ -29,6 +29,7 @@ fn run_without_arguments_writes_log_and_plots() {
     assert!(out.contains("bound violations"), "{out}");
     for f in [
         "log.csv",
+        "monitor.csv",
         "tracking.svg",
         "error.svg",
         "torque.svg",
@@ -41,6 +42,9 @@ fn run_without_arguments_writes_log_and_plots() {
     let csv = std::fs::read_to_string(dir.join("log.csv")).unwrap();
     assert!(csv.starts_with("t,q_0,q_1,qdot_0"));
     assert_eq!(csv.lines().count(), 20_002, "header + 20,001 samples");
+    let mon = std::fs::read_to_string(dir.join("monitor.csv")).unwrap();
+    assert!(mon.starts_with("t,v_l,p,nd_norm,nd_dot_norm\n"));
+    assert!(mon.lines().count() > 1_000, "the monitor's series");
 }
 
 #[test]

@@ -51,6 +51,7 @@ from satrise._satrise import (
     __version__,
     check_conditions,
     design_gains,
+    lyapunov_origin_rate,
     simulate,
 )
 from satrise._satrise import sweep as _native_sweep
@@ -78,6 +79,7 @@ __all__ = [
     "__version__",
     "check_conditions",
     "design_gains",
+    "lyapunov_origin_rate",
     "simulate",
     "sweep",
 ]

@@ -28,6 +28,7 @@ __all__ = [
     "Design",
     "check_conditions",
     "design_gains",
+    "lyapunov_origin_rate",
     "Controller",
     "Plant",
     "TwoLinkArm",
@@ -139,6 +140,7 @@ def check_conditions(
     zeta: float,
     gamma_a_fraction: float = 0.5,
 ) -> ConditionReport: ...
+def lyapunov_origin_rate(gains: Gains, inertia: float) -> float: ...
 def design_gains(
     gamma1: Union[float, _ArrayLike],
     *,
@@ -223,7 +225,13 @@ class TwoLinkArm(Plant):
 @final
 class Pendulum(Plant):
     def __new__(
-        cls, length: float, mass: float, *, viscous: float = 0.0, coulomb: float = 0.0
+        cls,
+        length: float,
+        mass: float,
+        *,
+        viscous: float = 0.0,
+        coulomb: float = 0.0,
+        gravity: float = 9.81,
     ) -> "Pendulum": ...
 
 @final
