@@ -329,7 +329,8 @@ fn grid_sources<'py>(
 /// of values (every combination, last key fastest; each key becomes a column). Columns:
 /// `index`, the grid keys, `error` (None, or the message of a failed run, whose metrics are
 /// NaN), the scalar metrics, per-joint metrics as `name_i`, and the monitor's `p_min`,
-/// `v_increases`, `p_nonnegative`, `v_non_increasing`, `consistent`. Each run equals a
+/// `v_increases`, `origin_rate`, `p_nonnegative`, `v_non_increasing`, `consistent`. A grid
+/// key whose values do not form a regular array becomes a 1-D object column. Each run equals a
 /// sequential `simulate` of the same scenario exactly.
 ///
 /// # Errors
@@ -431,6 +432,10 @@ fn monitor_columns(
         "v_increases",
         PyArray1::from_vec(py, mon(&|m| m.v_increases as f64)),
     )?;
+    out.set_item(
+        "origin_rate",
+        PyArray1::from_vec(py, mon(&|m| m.origin_rate)),
+    )?;
     let flag = |f: &dyn Fn(&MonitorReport) -> bool| -> Vec<bool> {
         results
             .iter()
@@ -457,6 +462,22 @@ fn monitor_columns(
     Ok(())
 }
 
+/// A grid key's column: `numpy.asarray(values)`, or a 1-D object array of the values when
+/// they do not form a regular array (lists of different shapes, say).
+fn key_column<'py>(
+    np: &Bound<'py, PyModule>,
+    values: &Bound<'py, PyList>,
+) -> PyResult<Bound<'py, PyAny>> {
+    if let Ok(a) = np.call_method1("asarray", (values,)) {
+        return Ok(a);
+    }
+    let col = np.call_method1("empty", (values.len(), "object"))?;
+    for (i, v) in values.iter().enumerate() {
+        col.set_item(i, v)?;
+    }
+    Ok(col)
+}
+
 /// A metric of one run.
 type Column = dyn Fn(&RustResult) -> f64;
 
@@ -480,7 +501,7 @@ fn table<'py>(
     )?;
     for (k, key) in keys.iter().enumerate() {
         let col = PyList::new(py, rows.iter().filter_map(|r| r.get(k)))?;
-        out.set_item(key, np.call_method1("asarray", (col,))?)?;
+        out.set_item(key, key_column(&np, &col)?)?;
     }
     let errors_col = PyList::new(
         py,

@@ -74,6 +74,14 @@ def test_grid_on_the_cluster_equals_the_local_sweep(client: Any, chunk_size: int
     assert local["rms_e1"][0] != local["rms_e1"][12]
 
 
+def test_ragged_grid_values_on_the_cluster(client: Any) -> None:
+    ragged = [[[{"kind": "constant", "amplitude": 0.2}], []], [[], [{"kind": "constant", "amplitude": 0.1}]]]
+    grid = {**SHORT, "disturbance.joints": ragged}
+    local = satrise.sweep(grid=grid)
+    assert local["disturbance.joints"].dtype == object
+    assert_tables_equal(satrise.sweep(grid=grid, client=client, chunk_size=1, as_frame=False), local)
+
+
 def test_the_default_result_is_a_dataframe_with_the_local_columns(client: Any) -> None:
     grid = {**SHORT, "controller.beta": [1.0, 2.0, 4.0]}
     local = satrise.sweep(grid=grid)

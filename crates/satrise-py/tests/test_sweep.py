@@ -61,3 +61,23 @@ def test_sweep_argument_errors() -> None:
         satrise.sweep(grid={"controller.beta": []})
     with pytest.raises(satrise.ScenarioError, match=r"^run 1: invalid scenario: controller: beta must be > 0$"):
         satrise.sweep(grid={"controller.beta": [1.0, -1.0]})
+
+
+RAGGED = [
+    [[{"kind": "sine", "amplitude": 0.5, "omega": 2.0}], []],
+    [[{"kind": "sine", "amplitude": 0.5, "omega": 2.0}, {"kind": "constant", "amplitude": 0.3}], [{"kind": "constant", "amplitude": 0.1}]],
+]
+
+
+def test_ragged_grid_values_become_an_object_column() -> None:
+    grid = {"simulation.duration": [0.5], "disturbance.joints": RAGGED}
+    table = satrise.sweep(grid=grid)
+    col = table["disturbance.joints"]
+    assert col.dtype == object and col.shape == (2,)
+    assert list(col) == RAGGED
+    for i, joints in enumerate(RAGGED):
+        r = satrise.simulate(**{"simulation.duration": 0.5, "disturbance.joints": joints})
+        assert table["rms_e1"][i] == r.metrics["rms_e1"]
+        assert r.monitor is not None
+        assert table["origin_rate"][i] == r.monitor["origin_rate"]
+    assert table["rms_e1"][0] != table["rms_e1"][1]

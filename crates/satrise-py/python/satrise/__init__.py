@@ -106,8 +106,9 @@ def sweep(
     scenario with a ``grid`` of dotted keys to lists of values (every combination, last key
     fastest; each key becomes a column). Columns: ``index``, the grid keys, ``error`` (None,
     or the message of a failed run, whose metrics are NaN), the scalar metrics, per-joint
-    metrics as ``name_i``, and the monitor's ``p_min``, ``v_increases``, ``p_nonnegative``,
-    ``v_non_increasing``, ``consistent``. Each run equals a sequential :func:`simulate` of the
+    metrics as ``name_i``, and the monitor's ``p_min``, ``v_increases``, ``origin_rate``,
+    ``p_nonnegative``, ``v_non_increasing``, ``consistent``. A grid key whose values do not
+    form a regular array (lists of different shapes) becomes a 1-D object column. Each run equals a sequential :func:`simulate` of the
     same scenario exactly.
 
     Without ``client`` the runs are spread over this machine's cores (Rust, rayon, GIL

@@ -70,10 +70,22 @@ _SCALARS = [
     "samples",
 ]
 _PER_JOINT = ["rms_e1_joint", "max_e1_joint", "max_u", "max_u_commanded", "limit"]
-_MONITOR_FLOATS = ["p_min", "v_increases"]
+_MONITOR_FLOATS = ["p_min", "v_increases", "origin_rate"]
 _MONITOR_FLAGS = ["p_nonnegative", "v_non_increasing", "consistent"]
 _RUN_ERROR = re.compile(r"^run (\d+): (.*)$", re.DOTALL)
 _JOINT_COLUMN = re.compile(r"^(" + "|".join(_PER_JOINT) + r")_(\d+)$")
+
+
+def _key_column(values: list[Any]) -> npt.NDArray[Any]:
+    """A grid key's column, as the native table builds it: ``numpy.asarray(values)``, or a
+    1-D object array of the values when they do not form a regular array."""
+    try:
+        return np.asarray(values)
+    except ValueError:
+        col = np.empty(len(values), dtype=object)
+        for i, v in enumerate(values):
+            col[i] = v
+        return col
 
 
 def _import_optional(name: str, what: str) -> Any:
@@ -229,7 +241,7 @@ class Plan:
             rows = list(itertools.product(*axes))
             self.overrides = [{k: _plain(v) for k, v in zip(keys, row)} for row in rows]
             # The same construction as the native table's grid columns.
-            self.key_columns = {k: np.asarray([row[i] for row in rows]) for i, k in enumerate(keys)}
+            self.key_columns = {k: _key_column([row[i] for row in rows]) for i, k in enumerate(keys)}
         else:
             raise InputError("sweep needs scenarios=[...] or base=... with grid={...}")
 
