@@ -528,6 +528,7 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
         });
         let r = check_conditions(&g, &bounds, zeta, 0.5).map_err(|e| e.to_string())?;
         let _ = write!(out, "{}", conditions_table(&r, zeta));
+        let _ = write!(out, "{}", origin_rate_line(&g, bounds.m_lower));
         let _ = writeln!(out, "all conditions hold: {}", yes_no(r.all_hold()));
         return if r.all_hold() {
             Ok(())
@@ -558,5 +559,19 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
         g.beta()
     );
     let _ = write!(out, "{}", conditions_table(&d.report, d.zeta));
+    let _ = write!(out, "{}", origin_rate_line(g, bounds.m_lower));
     Ok(())
+}
+
+/// The local analysis of `V_L` (`satrise_sim::lyapunov`) for gains at inertia `m_lower`.
+fn origin_rate_line(g: &Gains<f64, Dyn>, m_lower: f64) -> String {
+    let rate = crate::lyapunov::origin_rate_of(g, m_lower);
+    let verdict = if rate > 0.0 {
+        "V_L can rise near the origin whatever beta (docs/lyapunov.md)"
+    } else {
+        "V_L decreases near the origin on a joint of this inertia"
+    };
+    format!(
+        "V_L'/V_L near e = 0 on a constant-inertia joint of m_lower = {m_lower:.4}: {rate:+.3e} /s\n  {verdict}\n"
+    )
 }

@@ -126,6 +126,24 @@ fn gains_subcommand_designs_and_checks() {
     ]);
     assert_ne!(code, 0);
     assert!(out.contains("FAILS"), "{out}");
+    assert!(
+        out.contains("V_L'/V_L near e = 0 on a constant-inertia joint of m_lower = 0.1400: +"),
+        "{out}"
+    );
+    assert!(out.contains("V_L can rise near the origin"), "{out}");
+}
+
+#[test]
+fn gains_check_reports_the_light_joint_as_locally_decreasing() {
+    let args = "gains --check --gamma1 15 --m-lower 0.01 --zeta-nd1 0.05 --zeta-nd2 0.11 \
+                --alpha1 2 --alpha2 0.01 --alpha3 8 --gamma2 8.5 --beta 0.02";
+    let (code, out, err) = cli(&args.split_whitespace().collect::<Vec<_>>());
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("all conditions hold: yes"), "{out}");
+    assert!(
+        out.contains("V_L decreases near the origin on a joint of this inertia"),
+        "{out}"
+    );
 }
 
 #[test]
