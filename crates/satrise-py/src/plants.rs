@@ -4,14 +4,16 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use nalgebra::{DMatrix, DVector};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
-use satrise_sim::any_plant::AnyPlant;
+
+use satrise_sim::any_plant::{AnyPlant, AnyWorkspace};
 use satrise_sim::plant::Plant as _;
-use satrise_sim::robot::{self, Data, ModelOptions, RobotError, UrdfPlant};
+use satrise_sim::robot::{self, ModelOptions, RobotError, UrdfPlant};
 use satrise_sim::scenario::PlantSpec;
 
 use crate::convert;
@@ -21,13 +23,39 @@ use crate::errors;
 /// have shape (dof,), matrices (dof, dof). Not constructed directly: use `TwoLinkArm`,
 /// `Pendulum`, `NLinkArm` or `UrdfRobot`.
 #[pyclass(module = "satrise._satrise", name = "Plant", subclass, frozen)]
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Plant {
     /// The plant.
     pub inner: AnyPlant,
+    /// The plant's workspace, built once and reused by every call (the GIL serialises
+    /// the calls; the lock only makes the frozen class `Sync`).
+    workspace: Mutex<AnyWorkspace>,
+}
+
+impl Clone for Plant {
+    fn clone(&self) -> Self {
+        Self::new(self.inner.clone())
+    }
 }
 
 impl Plant {
+    /// A plant with its workspace.
+    pub fn new(inner: AnyPlant) -> Self {
+        let workspace = Mutex::new(inner.workspace());
+        Self { inner, workspace }
+    }
+
+    /// Runs `f` with the cached workspace. A poisoned lock (a panic elsewhere while it was
+    /// held, which no algorithm here does) is recovered: the workspace holds only scratch
+    /// buffers that every algorithm overwrites before reading.
+    fn with_workspace<R>(&self, f: impl FnOnce(&mut AnyWorkspace) -> R) -> R {
+        let mut guard = self
+            .workspace
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        f(&mut guard)
+    }
+
     fn vec(&self, py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<DVector<f64>> {
         convert::vector(py, obj, name, self.inner.dof(), true)
     }
@@ -58,8 +86,7 @@ impl Plant {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.vec(py, q, "q")?;
         let mut out = self.square();
-        self.inner
-            .mass_matrix(&mut self.inner.workspace(), &q, &mut out);
+        self.with_workspace(|ws| self.inner.mass_matrix(ws, &q, &mut out));
         Ok(convert::to_array2(py, &out))
     }
 
@@ -73,8 +100,7 @@ impl Plant {
         let q = self.vec(py, q, "q")?;
         let qdot = self.vec(py, qdot, "qdot")?;
         let mut out = self.square();
-        self.inner
-            .mass_matrix_dot(&mut self.inner.workspace(), &q, &qdot, &mut out);
+        self.with_workspace(|ws| self.inner.mass_matrix_dot(ws, &q, &qdot, &mut out));
         Ok(convert::to_array2(py, &out))
     }
 
@@ -89,17 +115,23 @@ impl Plant {
         let q = self.vec(py, q, "q")?;
         let qdot = self.vec(py, qdot, "qdot")?;
         let mut out = self.square();
-        match &self.inner {
-            AnyPlant::TwoLink(p) => p.coriolis_matrix(&q, &qdot, &mut out),
-            AnyPlant::Pendulum(_) => {}
-            AnyPlant::NLink(p) => p.coriolis_matrix(&mut p.workspace(), &q, &qdot, &mut out),
-            AnyPlant::Urdf(p) => {
-                let mut data = Data::new(p.model());
-                robot::coriolis_matrix(p.model(), &mut data, &q, &qdot)
-                    .map_err(|e| errors::robot(py, &e))?;
-                out.copy_from(data.coriolis_matrix());
+        self.with_workspace(|ws| -> PyResult<()> {
+            match (&self.inner, ws) {
+                (AnyPlant::TwoLink(p), _) => p.coriolis_matrix(&q, &qdot, &mut out),
+                (AnyPlant::NLink(p), AnyWorkspace::NLink(w)) => {
+                    p.coriolis_matrix(w, &q, &qdot, &mut out);
+                }
+                (AnyPlant::Urdf(p), AnyWorkspace::Urdf(data)) => {
+                    robot::coriolis_matrix(p.model(), data, &q, &qdot)
+                        .map_err(|e| errors::robot(py, &e))?;
+                    out.copy_from(data.coriolis_matrix());
+                }
+                // The pendulum has none; a workspace of another plant cannot occur (built
+                // together in `Plant::new`).
+                _ => {}
             }
-        }
+            Ok(())
+        })?;
         Ok(convert::to_array2(py, &out))
     }
 
@@ -113,8 +145,7 @@ impl Plant {
         let q = self.vec(py, q, "q")?;
         let qdot = self.vec(py, qdot, "qdot")?;
         let mut out = DVector::zeros(self.inner.dof());
-        self.inner
-            .coriolis_product(&mut self.inner.workspace(), &q, &qdot, &mut out);
+        self.with_workspace(|ws| self.inner.coriolis_product(ws, &q, &qdot, &mut out));
         Ok(convert::to_array1(py, &out))
     }
 
@@ -126,8 +157,7 @@ impl Plant {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = self.vec(py, q, "q")?;
         let mut out = DVector::zeros(self.inner.dof());
-        self.inner
-            .gravity(&mut self.inner.workspace(), &q, &mut out);
+        self.with_workspace(|ws| self.inner.gravity(ws, &q, &mut out));
         Ok(convert::to_array1(py, &out))
     }
 
@@ -155,8 +185,9 @@ impl Plant {
         let qdot = self.vec(py, qdot, "qdot")?;
         let qddot = self.vec(py, qddot, "qddot")?;
         let mut out = DVector::zeros(self.inner.dof());
-        self.inner
-            .inverse_dynamics(&mut self.inner.workspace(), &q, &qdot, &qddot, &mut out);
+        self.with_workspace(|ws| {
+            self.inner.inverse_dynamics(ws, &q, &qdot, &qddot, &mut out);
+        });
         Ok(convert::to_array1(py, &out))
     }
 
@@ -173,10 +204,7 @@ impl Plant {
         let qdot = self.vec(py, qdot, "qdot")?;
         let tau = self.vec(py, tau, "tau")?;
         let mut out = DVector::zeros(self.inner.dof());
-        if self
-            .inner
-            .forward_dynamics(&mut self.inner.workspace(), &q, &qdot, &tau, &mut out)
-        {
+        if self.with_workspace(|ws| self.inner.forward_dynamics(ws, &q, &qdot, &tau, &mut out)) {
             Ok(convert::to_array1(py, &out))
         } else {
             Err(errors::input(
@@ -195,7 +223,7 @@ impl Plant {
     ) -> PyResult<f64> {
         let q = self.vec(py, q, "q")?;
         let qdot = self.vec(py, qdot, "qdot")?;
-        Ok(self.inner.energy(&mut self.inner.workspace(), &q, &qdot))
+        Ok(self.with_workspace(|ws| self.inner.energy(ws, &q, &qdot)))
     }
 
     fn __repr__(&self) -> String {
@@ -265,7 +293,7 @@ impl TwoLinkArm {
         let inner = spec
             .build(Path::new("."))
             .map_err(|e| plant_error(py, &e))?;
-        Ok(PyClassInitializer::from(Plant { inner }).add_subclass(Self))
+        Ok(PyClassInitializer::from(Plant::new(inner)).add_subclass(Self))
     }
 }
 
@@ -307,7 +335,7 @@ impl Pendulum {
         let inner = spec
             .build(Path::new("."))
             .map_err(|e| plant_error(py, &e))?;
-        Ok(PyClassInitializer::from(Plant { inner }).add_subclass(Self))
+        Ok(PyClassInitializer::from(Plant::new(inner)).add_subclass(Self))
     }
 }
 
@@ -412,7 +440,7 @@ impl NLinkArm {
         let inner = spec
             .build(Path::new("."))
             .map_err(|e| plant_error(py, &e))?;
-        Ok(PyClassInitializer::from(Plant { inner }).add_subclass(Self))
+        Ok(PyClassInitializer::from(Plant::new(inner)).add_subclass(Self))
     }
 }
 
@@ -458,10 +486,7 @@ fn urdf_robot(
     py: Python<'_>,
 ) -> PyResult<PyClassInitializer<UrdfRobot>> {
     let plant = plant.map_err(|e| errors::robot(py, &e))?;
-    Ok(PyClassInitializer::from(Plant {
-        inner: AnyPlant::Urdf(plant),
-    })
-    .add_subclass(UrdfRobot))
+    Ok(PyClassInitializer::from(Plant::new(AnyPlant::Urdf(plant))).add_subclass(UrdfRobot))
 }
 
 impl UrdfRobot {
@@ -569,8 +594,12 @@ impl UrdfRobot {
         let q = convert::vector(py, q, "q", n, true)?;
         let qdot = convert::vector(py, qdot, "qdot", n, true)?;
         let qddot = convert::vector(py, qddot, "qddot", n, true)?;
-        let mut data = Data::new(model);
-        robot::rnea(model, &mut data, &q, &qdot, &qddot).map_err(|e| errors::robot(py, &e))?;
-        Ok(convert::to_array1(py, data.tau()))
+        slf.as_super().with_workspace(|ws| {
+            let AnyWorkspace::Urdf(data) = ws else {
+                return Err(errors::input(py, "not a URDF robot"));
+            };
+            robot::rnea(model, data, &q, &qdot, &qddot).map_err(|e| errors::robot(py, &e))?;
+            Ok(convert::to_array1(py, data.tau()))
+        })
     }
 }

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -46,6 +47,32 @@ def test_every_plant_satisfies_the_dynamics_identities(urdf_text: str) -> None:
         np.testing.assert_allclose(plant.forward_dynamics(q, qdot, tau), qddot, atol=1e-8)
         assert np.isfinite(plant.energy(q, qdot))
         assert isinstance(repr(plant), str)
+
+
+def test_cached_workspace_gives_the_results_of_a_fresh_plant(urdf_text: str) -> None:
+    # Each plant object reuses one workspace across calls; interleaving calls on other
+    # states and methods must not change any result (bit for bit).
+    def calls(plant: satrise.Plant, q: np.ndarray, qdot: np.ndarray) -> list[Any]:
+        return [
+            plant.mass_matrix(q),
+            plant.mass_matrix_dot(q, qdot),
+            plant.coriolis_matrix(q, qdot),
+            plant.coriolis_product(q, qdot),
+            plant.gravity(q),
+            plant.inverse_dynamics(q, qdot, qdot),
+            plant.forward_dynamics(q, qdot, q),
+            plant.energy(q, qdot),
+        ]
+
+    for used, fresh in zip(plants(urdf_text), plants(urdf_text)):
+        n = used.dof
+        for _ in range(3):
+            calls(used, RNG.normal(size=n), RNG.normal(size=n))
+        q, qdot = RNG.normal(size=n), RNG.normal(size=n)
+        for a, b in zip(calls(used, q, qdot), calls(fresh, q, qdot)):
+            np.testing.assert_array_equal(a, b, strict=True)
+        if isinstance(used, satrise.UrdfRobot) and isinstance(fresh, satrise.UrdfRobot):
+            np.testing.assert_array_equal(used.rnea(q, qdot, qdot), fresh.rnea(q, qdot, qdot), strict=True)
 
 
 def test_two_link_defaults_and_no_gravity() -> None:
