@@ -1,8 +1,8 @@
 # %% [markdown]
 # # satrise walkthrough
 #
-# Design gains for a torque-limited two-link arm, check the paper's sufficient conditions,
-# step the controller by hand, simulate the closed loop, and plot it.
+# Design gains for a torque-limited two-link arm, check the paper's sufficient conditions and
+# whether its Lyapunov function can decrease, step the controller by hand, simulate the closed loop, and plot it.
 # Run as a script (`python examples/walkthrough.py OUT_DIR`) or cell by cell (`# %%`).
 
 # %%
@@ -44,7 +44,18 @@ hand = satrise.Gains(4.0, 1.0, 20.0, [30.0, 8.0], 20.0, 2.0)
 print(satrise.check_conditions(hand, m_lower=m_lower, zeta_nd1=6.0, zeta_nd2=40.0, zeta=design.zeta))
 
 # %% [markdown]
-# ## 3. Step the controller by hand against the arm's model
+# ## 3. Can the paper's Lyapunov function decrease for these gains?
+# (25)-(26) make P >= 0 but do not make V_L (31) decrease (docs/lyapunov.md). The local
+# analysis, for one joint of constant inertia at either end of M's eigenvalue range: a positive
+# rate means V_L rises at states arbitrarily close to the origin, whatever beta.
+
+# %%
+m_upper = max(np.linalg.eigvalsh(arm.mass_matrix(q)).max() for q in qs)
+for m in (m_lower, m_upper):
+    print(f"V_L'/V_L near e = 0 at inertia {m:.3f}: {satrise.lyapunov_origin_rate(design.gains, m):+.3e} /s")
+
+# %% [markdown]
+# ## 4. Step the controller by hand against the arm's model
 
 # %%
 ctrl = satrise.Controller(design.gains)
@@ -54,7 +65,7 @@ assert np.all(np.abs(u) <= design.gains.gamma1)
 print("first torque", u, "mode", ctrl.mode)
 
 # %% [markdown]
-# ## 4. Simulate the default scenario with the designed gains
+# ## 5. Simulate the default scenario with the designed gains
 
 # %%
 g = design.gains
@@ -72,7 +83,7 @@ print(result)
 print(result.summary("walkthrough"))
 
 # %% [markdown]
-# ## 5. A small sweep over beta (parallel, in Rust)
+# ## 6. A small sweep over beta (parallel, in Rust)
 
 # %%
 table = satrise.sweep(grid={"simulation.duration": [4.0], "controller.beta": [0.5, 1.0, 2.0, 4.0]})
@@ -80,7 +91,7 @@ for beta, rms in zip(table["controller.beta"], table["rms_e1"]):
     print(f"beta = {beta:4.1f}: RMS |e1| = {rms:.3e} rad")
 
 # %% [markdown]
-# ## 6. Plot
+# ## 7. Plot
 
 # %%
 paths = plot.save_all(result, out_dir)
