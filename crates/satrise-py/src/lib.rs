@@ -11,6 +11,7 @@
 //! simulator's own; a Python `Controller` can be stepped against any model).
 #![allow(clippy::needless_pass_by_value)] // pyo3 extracts arguments by value
 
+pub mod compare;
 pub mod controller;
 pub mod convert;
 pub mod errors;
@@ -43,5 +44,7 @@ fn _satrise(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::cli_main, m)?)?;
+    m.add_class::<compare::Comparison>()?;
+    m.add_function(wrap_pyfunction!(compare::compare_controllers, m)?)?;
     Ok(())
 }

@@ -226,12 +226,12 @@ impl Source {
         Ok(())
     }
 
-    /// Deserializes and builds the scenario.
+    /// Deserializes the scenario.
     ///
     /// # Errors
-    /// `ScenarioError` (or `UrdfError`) naming the offending key.
-    pub fn build(&self, py: Python<'_>) -> PyResult<Built> {
-        let scenario: Scenario = self.value.clone().try_into().map_err(|e| {
+    /// `ScenarioError` naming the offending key.
+    pub fn scenario(&self, py: Python<'_>) -> PyResult<Scenario> {
+        self.value.clone().try_into().map_err(|e: toml::de::Error| {
             scenario_err(
                 py,
                 format!(
@@ -239,12 +239,34 @@ impl Source {
                     e.to_string().trim_end().replace('\n', " ")
                 ),
             )
-        })?;
-        let built = scenario
+        })
+    }
+
+    /// Deserializes and builds the scenario.
+    ///
+    /// # Errors
+    /// `ScenarioError` (or `UrdfError`) naming the offending key.
+    pub fn build(&self, py: Python<'_>) -> PyResult<Built> {
+        let built = self
+            .scenario(py)?
             .build(&self.base)
             .map_err(|e| errors::scenario(py, &e))?;
         check_size(py, &built)?;
         Ok(built)
+    }
+
+    /// Builds the scenario's controller and each of its `[[baselines]]`, as
+    /// `satrise compare` does.
+    ///
+    /// # Errors
+    /// `ScenarioError` (or `UrdfError`) naming the offending key.
+    pub fn build_comparison(&self, py: Python<'_>) -> PyResult<Vec<Built>> {
+        let builds = satrise_sim::compare::build_all(&self.scenario(py)?, &self.base)
+            .map_err(|e| errors::scenario(py, &e))?;
+        for b in &builds {
+            check_size(py, b)?;
+        }
+        Ok(builds)
     }
 }
 

@@ -27,6 +27,13 @@ pub struct SimResult {
     duration: f64,
 }
 
+impl SimResult {
+    /// Wraps a finished run of `duration` seconds.
+    pub fn new(inner: RustResult, duration: f64) -> Self {
+        Self { inner, duration }
+    }
+}
+
 fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("window_start", m.window_start)?;

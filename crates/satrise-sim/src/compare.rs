@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::plot::Figure;
-use crate::scenario::{ControllerSpec, Scenario, ScenarioError};
+use crate::scenario::{Built, Scenario, ScenarioError};
 use crate::simulate::SimResult;
 
 /// The measured outcome of one controller.
@@ -57,22 +57,40 @@ fn overshoot_and_settling(r: &SimResult) -> (f64, Option<f64>) {
 /// The first [`ScenarioError`] (a failed run of one controller is an error too: the
 /// comparison would be incomplete).
 pub fn compare(scenario: &Scenario, base: &Path) -> Result<Vec<CompareRow>, ScenarioError> {
-    let mut specs: Vec<&ControllerSpec> = vec![&scenario.controller];
-    specs.extend(scenario.baselines.iter());
-    let mut rows = Vec::with_capacity(specs.len());
-    for spec in specs {
-        let mut built = scenario.build_with(base, spec)?;
-        let name = built.controller.name().to_string();
-        let result = built.run(&mut |_| {})?;
-        let (overshoot, settling_time) = overshoot_and_settling(&result);
-        rows.push(CompareRow {
-            name,
-            result,
-            overshoot,
-            settling_time,
-        });
-    }
-    Ok(rows)
+    run_all(build_all(scenario, base)?)
+}
+
+/// Builds `scenario.controller` and every entry of `scenario.baselines` on the scenario's
+/// plant, trajectory, disturbance and limits, in that order (nothing runs yet).
+///
+/// # Errors
+/// The first [`ScenarioError`].
+pub fn build_all(scenario: &Scenario, base: &Path) -> Result<Vec<Built>, ScenarioError> {
+    std::iter::once(&scenario.controller)
+        .chain(scenario.baselines.iter())
+        .map(|spec| scenario.build_with(base, spec))
+        .collect()
+}
+
+/// Runs each of `builds` (from [`build_all`]) and measures it.
+///
+/// # Errors
+/// The first run that fails.
+pub fn run_all(builds: Vec<Built>) -> Result<Vec<CompareRow>, ScenarioError> {
+    builds
+        .into_iter()
+        .map(|mut built| {
+            let name = built.controller.name().to_string();
+            let result = built.run(&mut |_| {})?;
+            let (overshoot, settling_time) = overshoot_and_settling(&result);
+            Ok(CompareRow {
+                name,
+                result,
+                overshoot,
+                settling_time,
+            })
+        })
+        .collect()
 }
 
 fn ratio(max: &[f64], limit: &[f64]) -> f64 {

@@ -29,6 +29,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any, Optional, Union
 
 from satrise._satrise import (
+    Comparison,
     ConditionCheck,
     ConditionReport,
     Controller,
@@ -50,6 +51,7 @@ from satrise._satrise import (
     UrdfRobot,
     __version__,
     check_conditions,
+    compare,
     design_gains,
     lyapunov_origin_rate,
     simulate,
@@ -57,6 +59,7 @@ from satrise._satrise import (
 from satrise._satrise import sweep as _native_sweep
 
 __all__ = [
+    "Comparison",
     "ConditionCheck",
     "ConditionReport",
     "Controller",
@@ -78,6 +81,7 @@ __all__ = [
     "UrdfRobot",
     "__version__",
     "check_conditions",
+    "compare",
     "design_gains",
     "lyapunov_origin_rate",
     "simulate",

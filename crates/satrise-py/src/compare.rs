@@ -1,0 +1,132 @@
+//! `compare`: the scenario's controller and its `[[baselines]]` on the same plant,
+//! trajectory, disturbance and torque limits, as `satrise compare` runs them.
+
+use std::path::PathBuf;
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use satrise_sim::compare::{self, CompareRow};
+
+use crate::errors;
+use crate::scenario;
+use crate::simulate::SimResult;
+
+/// The outcome of `compare`: one row per controller, in the scenario's order (its own
+/// controller first, then each `[[baselines]]` entry).
+#[pyclass(module = "satrise._satrise", name = "Comparison", frozen)]
+#[derive(Debug)]
+pub struct Comparison {
+    rows: Vec<CompareRow>,
+    duration: f64,
+}
+
+impl Comparison {
+    fn find(&self, name: &str) -> Option<&CompareRow> {
+        self.rows.iter().find(|r| r.name == name)
+    }
+}
+
+#[pymethods]
+impl Comparison {
+    /// The controllers' names, e.g. `["satrise", "rise_clamped", ...]`.
+    #[getter]
+    fn names(&self) -> Vec<String> {
+        self.rows.iter().map(|r| r.name.clone()).collect()
+    }
+
+    /// One dict per controller: `name`, `overshoot` (rad), `settling_time` (s, or None if
+    /// never), and the run's scalar metrics (`rms_e1`, `max_e1`, `saturation_share`,
+    /// `control_energy`, `bound_violations`, ...), as in the table.
+    #[getter]
+    fn rows<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.rows
+            .iter()
+            .map(|r| {
+                let d = PyDict::new(py);
+                let m = &r.result.metrics;
+                d.set_item("name", &r.name)?;
+                d.set_item("overshoot", r.overshoot)?;
+                d.set_item("settling_time", r.settling_time)?;
+                d.set_item("rms_e1", m.rms_e1)?;
+                d.set_item("max_e1", m.max_e1)?;
+                d.set_item("max_e1_overall", m.max_e1_overall)?;
+                d.set_item("window_start", m.window_start)?;
+                d.set_item("saturation_share", m.saturation_share)?;
+                d.set_item("control_energy", m.control_energy)?;
+                d.set_item("bound_violations", m.bound_violations)?;
+                d.set_item("max_u", m.max_u.clone())?;
+                d.set_item("max_u_commanded", m.max_u_commanded.clone())?;
+                d.set_item("limit", m.limit.clone())?;
+                Ok(d)
+            })
+            .collect()
+    }
+
+    /// The run of controller `name` (see `names`).
+    ///
+    /// # Errors
+    /// `KeyError` for an unknown name.
+    fn __getitem__(&self, name: &str) -> PyResult<SimResult> {
+        self.find(name)
+            .map(|r| SimResult::new(r.result.clone(), self.duration))
+            .ok_or_else(|| {
+                let names: Vec<String> = self.names().iter().map(|n| format!("'{n}'")).collect();
+                pyo3::exceptions::PyKeyError::new_err(format!(
+                    "no controller '{name}' in this comparison; names: [{}]",
+                    names.join(", ")
+                ))
+            })
+    }
+
+    fn __len__(&self) -> usize {
+        self.rows.len()
+    }
+
+    fn __contains__(&self, name: &str) -> bool {
+        self.find(name).is_some()
+    }
+
+    /// The Markdown table `satrise compare` prints.
+    fn table(&self) -> String {
+        compare::table(&self.rows)
+    }
+
+    /// Writes the overlay plot of `satrise compare` (e1 and u of every controller) as SVG.
+    ///
+    /// # Errors
+    /// `OSError` when the file cannot be written.
+    fn write_svg(&self, path: PathBuf) -> PyResult<()> {
+        compare::write_overlay(&self.rows, &path).map_err(|e| {
+            pyo3::exceptions::PyOSError::new_err(format!("cannot write {}: {e}", path.display()))
+        })
+    }
+
+    fn __repr__(&self) -> String {
+        let names: Vec<String> = self.names().iter().map(|n| format!("'{n}'")).collect();
+        format!("Comparison(names=[{}])", names.join(", "))
+    }
+}
+
+/// Runs the scenario's controller and every `[[baselines]]` entry on the same plant,
+/// trajectory, disturbance and limits (what `satrise compare` does), from a scenario as
+/// `simulate` takes it, with dotted-key overrides. The runs release the GIL.
+///
+/// # Errors
+/// `ScenarioError` (or `UrdfError`) for a scenario that cannot be built and
+/// `SimulationError` for a run that fails.
+#[pyfunction]
+#[pyo3(name = "compare", signature = (scenario=None, **overrides))]
+pub fn compare_controllers(
+    py: Python<'_>,
+    scenario: Option<&Bound<'_, PyAny>>,
+    overrides: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Comparison> {
+    let mut src = scenario::source(py, scenario)?;
+    src.apply(py, overrides)?;
+    let builds = src.build_comparison(py)?;
+    let duration = builds.first().map_or(0.0, |b| b.options.duration);
+    let rows = py
+        .detach(|| compare::run_all(builds))
+        .map_err(|e| errors::scenario(py, &e))?;
+    Ok(Comparison { rows, duration })
+}
