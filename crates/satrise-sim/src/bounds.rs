@@ -8,6 +8,7 @@ use nalgebra::{DMatrix, DVector};
 use satrise_core::{Bounds, Design, DesignSpec, GainError, design_gains};
 
 use crate::disturbance::{Disturbance, DisturbanceSample};
+use crate::linalg::symmetric_eigen_range;
 use crate::measurement::NoiseRng;
 use crate::plant::Plant;
 use crate::trajectory::{Trajectory, TrajectorySample};
@@ -117,6 +118,7 @@ pub fn estimate_m_lower<P: Plant>(
     let mut rng = NoiseRng::new(seed);
     let mut q = (lower + upper) * 0.5;
     let mut m = DMatrix::zeros(n, n);
+    let mut scratch = DMatrix::zeros(n, n);
     let mut min = f64::INFINITY;
     for k in 0..=samples {
         if k > 0 {
@@ -128,7 +130,8 @@ pub fn estimate_m_lower<P: Plant>(
         if m.iter().any(|x| !x.is_finite()) {
             return None;
         }
-        min = min.min(m.clone().symmetric_eigenvalues().min());
+        let (lo, _) = symmetric_eigen_range(&m, &mut scratch)?;
+        min = min.min(lo);
     }
     Some(min)
 }

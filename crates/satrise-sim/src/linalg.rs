@@ -70,10 +70,136 @@ pub fn cholesky_solve_in_place(a: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bo
     b.iter().all(|x| x.is_finite())
 }
 
+/// The smallest and largest eigenvalue of the symmetric matrix `a` (only its lower triangle
+/// is read), by cyclic Jacobi rotations on `scratch`, a caller-owned buffer of the same size
+/// that is overwritten. Allocates nothing.
+///
+/// Sweeps until the off-diagonal part is below `1e-15` of the matrix's norm (at most 50
+/// sweeps; Jacobi converges quadratically, so a few suffice for the small matrices of
+/// robot dynamics). Returns `None` when `a` is not square, `scratch` has another shape, or an
+/// entry is not finite.
+///
+/// # Example
+/// ```
+/// use nalgebra::DMatrix;
+/// use satrise_sim::linalg::symmetric_eigen_range;
+/// let a = DMatrix::from_row_slice(2, 2, &[2.0, 1.0, 1.0, 2.0]);
+/// let mut scratch = DMatrix::zeros(2, 2);
+/// let (lo, hi) = symmetric_eigen_range(&a, &mut scratch).unwrap();
+/// assert!((lo - 1.0).abs() < 1e-14 && (hi - 3.0).abs() < 1e-14);
+/// ```
+#[allow(clippy::indexing_slicing, clippy::many_single_char_names)] // indices below n, checked on entry
+pub fn symmetric_eigen_range(a: &DMatrix<f64>, scratch: &mut DMatrix<f64>) -> Option<(f64, f64)> {
+    let n = a.nrows();
+    if a.ncols() != n || scratch.shape() != (n, n) || n == 0 {
+        return None;
+    }
+    // Symmetrise from the lower triangle.
+    for j in 0..n {
+        for i in j..n {
+            let v = a[(i, j)];
+            if !v.is_finite() {
+                return None;
+            }
+            scratch[(i, j)] = v;
+            scratch[(j, i)] = v;
+        }
+    }
+    let m = scratch;
+    let norm = m.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let tol = 1e-15 * norm;
+    for _ in 0..50 {
+        let mut off = 0.0;
+        for p in 0..n {
+            for q in (p + 1)..n {
+                off += m[(p, q)] * m[(p, q)];
+            }
+        }
+        if off.sqrt() <= tol {
+            break;
+        }
+        for p in 0..n {
+            for q in (p + 1)..n {
+                let apq = m[(p, q)];
+                if apq == 0.0 {
+                    continue;
+                }
+                // The rotation that zeroes m[p][q] (Golub and Van Loan, Alg. 8.5.1).
+                let theta = (m[(q, q)] - m[(p, p)]) / (2.0 * apq);
+                let t = theta.signum() / (theta.abs() + theta.hypot(1.0));
+                let c = 1.0 / t.hypot(1.0);
+                let s = t * c;
+                for k in 0..n {
+                    let (mkp, mkq) = (m[(k, p)], m[(k, q)]);
+                    m[(k, p)] = c * mkp - s * mkq;
+                    m[(k, q)] = s * mkp + c * mkq;
+                }
+                for k in 0..n {
+                    let (mpk, mqk) = (m[(p, k)], m[(q, k)]);
+                    m[(p, k)] = c * mpk - s * mqk;
+                    m[(q, k)] = s * mpk + c * mqk;
+                }
+            }
+        }
+    }
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in 0..n {
+        lo = lo.min(m[(i, i)]);
+        hi = hi.max(m[(i, i)]);
+    }
+    Some((lo, hi))
+}
+
 #[cfg(test)]
 mod tests {
-    use super::cholesky_solve_in_place;
+    use super::{cholesky_solve_in_place, symmetric_eigen_range};
     use nalgebra::{DMatrix, DVector};
+
+    #[test]
+    fn eigen_range_matches_nalgebra_on_random_symmetric_matrices() {
+        let mut seed: u64 = 42;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            f64::from(u32::try_from(seed >> 32).unwrap_or(0)) / f64::from(u32::MAX) - 0.5
+        };
+        for n in 1..=9 {
+            for _ in 0..50 {
+                let b = DMatrix::from_fn(n, n, |_, _| next());
+                // Symmetric, indefinite in general, with entries of mixed scale.
+                let a = &b + b.transpose() + DMatrix::from_diagonal_element(n, n, 1e-3);
+                let want = a.clone().symmetric_eigenvalues();
+                let mut scratch = DMatrix::zeros(n, n);
+                let (lo, hi) = symmetric_eigen_range(&a, &mut scratch).unwrap_or((0.0, 0.0));
+                let scale = a.norm();
+                assert!(
+                    (lo - want.min()).abs() <= 1e-13 * scale,
+                    "n = {n}: {lo} vs {}",
+                    want.min()
+                );
+                assert!(
+                    (hi - want.max()).abs() <= 1e-13 * scale,
+                    "n = {n}: {hi} vs {}",
+                    want.max()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn eigen_range_rejects_bad_shapes_and_non_finite() {
+        let a = DMatrix::from_row_slice(2, 2, &[1.0, f64::NAN, f64::NAN, 1.0]);
+        assert!(symmetric_eigen_range(&a, &mut DMatrix::zeros(2, 2)).is_none());
+        let a = DMatrix::identity(2, 2);
+        assert!(symmetric_eigen_range(&a, &mut DMatrix::zeros(3, 3)).is_none());
+        assert!(symmetric_eigen_range(&DMatrix::zeros(2, 3), &mut DMatrix::zeros(2, 3)).is_none());
+        let diag = DMatrix::from_diagonal(&DVector::from_vec(vec![3.0, -1.0, 2.0]));
+        assert_eq!(
+            symmetric_eigen_range(&diag, &mut DMatrix::zeros(3, 3)),
+            Some((-1.0, 3.0))
+        );
+    }
 
     #[test]
     fn solves_spd_system() {

@@ -25,6 +25,7 @@ use satrise_core::{Bounds, ConditionReport, Gains, State, check_conditions};
 
 use crate::bounds::NdEvaluator;
 use crate::disturbance::Disturbance;
+use crate::linalg::symmetric_eigen_range;
 use crate::lyapunov::origin_rate_of;
 use crate::plant::Plant;
 use crate::trajectory::Trajectory;
@@ -131,6 +132,7 @@ pub struct LyapunovMonitor<W> {
     mr: DVector<f64>,
     nd: NdEvaluator<W>,
     m: DMatrix<f64>,
+    eig_scratch: DMatrix<f64>,
     last_pdot: Option<f64>,
     p_integral: f64,
     last_clamped: bool,
@@ -166,6 +168,7 @@ impl<W> LyapunovMonitor<W> {
             mr: v(),
             nd: NdEvaluator::new(n, plant.workspace()),
             m: DMatrix::zeros(n, n),
+            eig_scratch: DMatrix::zeros(n, n),
             last_pdot: None,
             p_integral: 0.0,
             last_clamped: false,
@@ -262,9 +265,10 @@ impl<W> LyapunovMonitor<W> {
             .mass_matrix(self.nd.workspace_mut(), q, &mut self.m);
         self.mr.gemv(1.0, &self.m, &self.r, 0.0);
         let rmr = self.r.dot(&self.mr);
-        let eig = self.m.clone().symmetric_eigenvalues();
-        self.m_lower = self.m_lower.min(eig.min());
-        self.m_upper = self.m_upper.max(eig.max());
+        if let Some((lo, hi)) = symmetric_eigen_range(&self.m, &mut self.eig_scratch) {
+            self.m_lower = self.m_lower.min(lo);
+            self.m_upper = self.m_upper.max(hi);
+        }
         if let Some(prev) = self.last_pdot {
             let dt = t - self.report.t.last().copied().unwrap_or(t);
             self.p_integral += 0.5 * (prev + integrand) * dt;
