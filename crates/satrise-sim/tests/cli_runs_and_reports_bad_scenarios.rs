@@ -79,6 +79,17 @@ fn invalid_values_name_the_key() {
     let (code, _, err) = cli(&["run", p.to_str().unwrap(), "--out", dir.to_str().unwrap()]);
     assert_ne!(code, 0);
     assert!(err.contains("simulation.q0"), "{err}");
+    let light = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/lyapunov_light_joint.toml"
+    );
+    let text = std::fs::read_to_string(light)
+        .unwrap()
+        .replace("gravity = 0.0", "gravity = nan");
+    std::fs::write(&p, text).unwrap();
+    let (code, _, err) = cli(&["run", p.to_str().unwrap(), "--out", dir.to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert!(err.contains("plant.gravity"), "{err}");
     let (code, _, err) = cli(&["run", "/nonexistent/s.toml"]);
     assert_ne!(code, 0);
     assert!(
