@@ -157,13 +157,8 @@ mod tests {
 
     #[test]
     fn eigen_range_matches_nalgebra_on_random_symmetric_matrices() {
-        let mut seed: u64 = 42;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            f64::from(u32::try_from(seed >> 32).unwrap_or(0)) / f64::from(u32::MAX) - 0.5
-        };
+        let mut rng = crate::measurement::NoiseRng::new(42);
+        let mut next = || rng.uniform_open0() - 0.5;
         for n in 1..=9 {
             for _ in 0..50 {
                 let b = DMatrix::from_fn(n, n, |_, _| next());

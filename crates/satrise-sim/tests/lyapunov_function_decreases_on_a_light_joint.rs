@@ -13,6 +13,7 @@
 use std::path::Path;
 
 use satrise_sim::lyapunov::origin_rate;
+use satrise_sim::measurement::NoiseRng;
 use satrise_sim::monitor::MonitorReport;
 use satrise_sim::scenario::Scenario;
 use satrise_sim::simulate::SimResult;
@@ -154,14 +155,8 @@ fn on_a_heavy_joint_gains_satisfying_25_26_still_let_v_l_rise() {
 fn no_gains_satisfying_25_make_v_l_decrease_near_the_origin_at_inertia_0_62() {
     // 20,000 gain sets drawn to satisfy (25) strictly, over several decades: the origin rate is
     // positive for each (the 2x2 minor argument of satrise_sim::lyapunov).
-    let mut seed: u64 = 0x5eed;
-    let mut uniform = || {
-        seed = seed
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        f64::from(u32::try_from(seed >> 32).unwrap()) / f64::from(u32::MAX)
-    };
-    let mut decade = |lo: f64, hi: f64| 10f64.powf(lo + (hi - lo) * uniform());
+    let mut rng = NoiseRng::new(0x5eed);
+    let mut decade = |lo: f64, hi: f64| 10f64.powf(lo + (hi - lo) * rng.uniform_open0());
     let mut least = f64::INFINITY;
     for _ in 0..20_000 {
         let a1 = 0.5 + decade(-3.0, 2.0);
