@@ -2,12 +2,14 @@
 //! trajectory, disturbance and torque limits, as `satrise compare` runs them.
 
 use std::path::PathBuf;
+use std::sync::atomic::Ordering;
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use satrise_sim::compare::{self, CompareRow};
 
 use crate::errors;
+use crate::interrupt::{Progress, run_interruptible};
 use crate::scenario;
 use crate::simulate::SimResult;
 
@@ -109,24 +111,31 @@ impl Comparison {
 
 /// Runs the scenario's controller and every `[[baselines]]` entry on the same plant,
 /// trajectory, disturbance and limits (what `satrise compare` does), from a scenario as
-/// `simulate` takes it, with dotted-key overrides. The runs release the GIL.
+/// `simulate` takes it, with dotted-key overrides. The runs release the GIL and stop on
+/// Ctrl-C; `progress` as in `simulate`, in runs.
 ///
 /// # Errors
 /// `ScenarioError` (or `UrdfError`) for a scenario that cannot be built and
-/// `SimulationError` for a run that fails.
+/// `SimulationError` for a run that fails, `KeyboardInterrupt`.
 #[pyfunction]
-#[pyo3(name = "compare", signature = (scenario=None, **overrides))]
+#[pyo3(name = "compare", signature = (scenario=None, *, progress=None, **overrides))]
 pub fn compare_controllers(
     py: Python<'_>,
     scenario: Option<&Bound<'_, PyAny>>,
+    progress: Option<&Bound<'_, PyAny>>,
     overrides: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Comparison> {
     let mut src = scenario::source(py, scenario)?;
     src.apply(py, overrides)?;
     let builds = src.build_comparison(py)?;
     let duration = builds.first().map_or(0.0, |b| b.options.duration);
-    let rows = py
-        .detach(|| compare::run_all(builds))
-        .map_err(|e| errors::scenario(py, &e))?;
+    let progress = Progress::from_arg(progress, "compare")?;
+    let total = builds.len() as u64;
+    let rows = run_interruptible(py, &progress, total, |shared| {
+        compare::run_all_with(builds, Some(&shared.cancel), &mut |done| {
+            shared.done.store(done as u64, Ordering::Relaxed);
+        })
+    })?
+    .map_err(|e| errors::scenario(py, &e))?;
     Ok(Comparison { rows, duration })
 }

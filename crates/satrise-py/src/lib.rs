@@ -16,6 +16,7 @@ pub mod controller;
 pub mod convert;
 pub mod errors;
 pub mod gains;
+pub mod interrupt;
 pub mod plants;
 pub mod scenario;
 pub mod simulate;

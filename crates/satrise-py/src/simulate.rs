@@ -1,7 +1,6 @@
 //! `simulate`, `sweep` and the CLI entry point. Every run happens with the GIL released.
 
-use std::io::Write as _;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
@@ -11,11 +10,13 @@ use satrise_sim::log::SIGNALS;
 use satrise_sim::metrics::Metrics;
 use satrise_sim::monitor::MonitorReport;
 use satrise_sim::scenario::{Built, ScenarioError};
-use satrise_sim::simulate::SimResult as RustResult;
+use satrise_sim::simulate::{Budget, RunControl, RunReport, SimResult as RustResult, Storage};
+use satrise_sim::sink::{MemorySink, NullSink};
 
 use crate::convert;
 use crate::errors;
 use crate::gains::ConditionReport;
+use crate::interrupt::{Progress, Shared, run_interruptible};
 use crate::scenario::{self, Source};
 
 /// The outcome of `simulate`: every logged signal as an array of shape (samples, n), the
@@ -230,39 +231,60 @@ impl SimResult {
     }
 }
 
-/// Prints `done/total` to stderr (from any thread).
-fn report_progress(done: usize, total: usize) {
-    let mut err = std::io::stderr().lock();
-    let _ = write!(err, "\rsweep: {done}/{total} runs");
-    if done == total {
-        let _ = writeln!(err);
-    }
+/// Runs one built scenario for `simulate`: memory sink, cancellable, progress in samples.
+fn run_one(built: &mut Built, shared: &Shared) -> Result<RustResult, ScenarioError> {
+    let samples = samples_of(built) as f64;
+    let mut progress = |f: f64| {
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        shared.done.store((f * samples) as u64, Ordering::Relaxed);
+    };
+    let mut sink = MemorySink::default();
+    let mut control = RunControl {
+        cancel: Some(&shared.cancel),
+        ..RunControl::new(&mut progress)
+    };
+    let report = built.run_into(&mut sink, &mut control)?;
+    Ok(RustResult::from_parts(report, sink))
 }
 
-fn run_built(built: &mut Built) -> Result<RustResult, ScenarioError> {
-    built.run(&mut |_| {})
+/// The number of sample steps of a built run (0 if its options are invalid: the run then
+/// says why).
+fn samples_of(built: &Built) -> u64 {
+    use satrise_sim::plant::Plant as _;
+    Budget::default()
+        .plan(&built.options, built.plant.dof(), Storage::None)
+        .map_or(0, |p| p.samples as u64)
 }
 
 /// Runs a scenario (a dict with the TOML file's structure, a path to a TOML file, or None
 /// for the default scenario) with dotted-key overrides, e.g.
 /// `simulate(None, **{"controller.beta": 3.0})` or `simulate(controller__beta=3.0)`; an
-/// override of None removes the key. The run releases the GIL.
+/// override of None removes the key. The run releases the GIL and stops on Ctrl-C
+/// (`KeyboardInterrupt`). `progress`: None, True (a line on stderr), a callable
+/// `progress(done, total)` or a tqdm bar (`update(n)`), in samples.
 ///
 /// # Errors
-/// `ScenarioError` (or `UrdfError`) for a scenario that cannot be built and
-/// `SimulationError` (with `.t` and `.signal`) for a run that fails.
+/// `ScenarioError` (or `UrdfError`) for a scenario that cannot be built or is over budget,
+/// `SimulationError` (with `.t` and `.signal`) for a run that fails, `KeyboardInterrupt`.
 #[pyfunction]
-#[pyo3(signature = (scenario=None, **overrides))]
+#[pyo3(signature = (scenario=None, *, progress=None, **overrides))]
 pub fn simulate(
     py: Python<'_>,
     scenario: Option<&Bound<'_, PyAny>>,
+    progress: Option<&Bound<'_, PyAny>>,
     overrides: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<SimResult> {
+    let progress = Progress::from_arg(progress, "simulate")?;
     let mut src = scenario::source(py, scenario)?;
     src.apply(py, overrides)?;
     let mut built = src.build(py)?;
     let duration = built.options.duration;
-    let result = py.detach(|| run_built(&mut built));
+    let total = samples_of(&built);
+    let result = run_interruptible(py, &progress, total, |shared| {
+        let r = run_one(&mut built, shared);
+        shared.done.store(total, Ordering::Relaxed);
+        r
+    })?;
     match result {
         Ok(inner) => Ok(SimResult { inner, duration }),
         Err(e) => Err(errors::scenario(py, &e)),
@@ -344,13 +366,14 @@ fn grid_sources<'py>(
 /// `InputError` for bad arguments, `ScenarioError`/`UrdfError` (naming the run) for a
 /// scenario that cannot be built; failed runs are reported in the `error` column.
 #[pyfunction]
-#[pyo3(signature = (scenarios=None, *, base=None, grid=None, progress=false))]
+#[pyo3(signature = (scenarios=None, *, base=None, grid=None, progress=None, logs=false))]
 pub fn sweep<'py>(
     py: Python<'py>,
     scenarios: Option<&Bound<'py, PyAny>>,
     base: Option<&Bound<'py, PyAny>>,
     grid: Option<&Bound<'py, PyDict>>,
-    progress: bool,
+    progress: Option<&Bound<'py, PyAny>>,
+    logs: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (keys, rows, sources) = match (scenarios.filter(|s| !s.is_none()), grid) {
         (Some(_), Some(_)) => {
@@ -401,27 +424,56 @@ pub fn sweep<'py>(
         })
         .collect::<PyResult<Vec<Built>>>()?;
     let total = built.len();
-    let done = AtomicUsize::new(0);
-    let results: Vec<Result<RustResult, ScenarioError>> = py.detach(|| {
-        built
-            .par_iter_mut()
-            .map(|b| {
-                let r = run_built(b);
-                if progress {
-                    report_progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-                }
-                r
-            })
-            .collect()
-    });
-    table(py, &keys, &rows, &results)
+    let progress = Progress::from_arg(progress, "sweep")?;
+    let results: Vec<Result<SweepRun, ScenarioError>> =
+        run_interruptible(py, &progress, total as u64, |shared| {
+            built
+                .par_iter_mut()
+                .map(|b| {
+                    let r = sweep_run(b, &shared.cancel, logs);
+                    shared.done.fetch_add(1, Ordering::Relaxed);
+                    r
+                })
+                .collect()
+        })?;
+    let duration: Vec<f64> = built.iter().map(|b| b.options.duration).collect();
+    table(py, &keys, &rows, &results, logs.then_some(&duration[..]))
+}
+
+/// One run of a sweep: its metrics and monitor, and its full result only when asked for.
+struct SweepRun {
+    report: RunReport,
+    result: Option<RustResult>,
+}
+
+fn sweep_run(b: &mut Built, cancel: &AtomicBool, logs: bool) -> Result<SweepRun, ScenarioError> {
+    let mut quiet = |_| {};
+    let mut control = RunControl {
+        cancel: Some(cancel),
+        ..RunControl::new(&mut quiet)
+    };
+    if logs {
+        let mut sink = MemorySink::default();
+        let report = b.run_into(&mut sink, &mut control)?;
+        let result = RustResult::from_parts(report.clone(), sink);
+        Ok(SweepRun {
+            report,
+            result: Some(result),
+        })
+    } else {
+        let report = b.run_into(&mut NullSink, &mut control)?;
+        Ok(SweepRun {
+            report,
+            result: None,
+        })
+    }
 }
 
 /// The monitor's columns (NaN or false for runs that failed or had no monitor).
 fn monitor_columns(
     py: Python<'_>,
     out: &Bound<'_, PyDict>,
-    results: &[Result<RustResult, ScenarioError>],
+    results: &[Result<SweepRun, ScenarioError>],
 ) -> PyResult<()> {
     let mon = |f: &dyn Fn(&MonitorReport) -> f64| -> Vec<f64> {
         results
@@ -429,7 +481,7 @@ fn monitor_columns(
             .map(|r| {
                 r.as_ref()
                     .ok()
-                    .and_then(|r| r.monitor.as_ref())
+                    .and_then(|r| r.report.monitor.as_ref())
                     .map_or(f64::NAN, f)
             })
             .collect()
@@ -449,7 +501,7 @@ fn monitor_columns(
             .map(|r| {
                 r.as_ref()
                     .ok()
-                    .and_then(|r| r.monitor.as_ref())
+                    .and_then(|r| r.report.monitor.as_ref())
                     .is_some_and(f)
             })
             .collect()
@@ -486,13 +538,14 @@ fn key_column<'py>(
 }
 
 /// A metric of one run.
-type Column = dyn Fn(&RustResult) -> f64;
+type Column = dyn Fn(&Metrics) -> f64;
 
 fn table<'py>(
     py: Python<'py>,
     keys: &[String],
     rows: &[Vec<Bound<'py, PyAny>>],
-    results: &[Result<RustResult, ScenarioError>],
+    results: &[Result<SweepRun, ScenarioError>],
+    logs: Option<&[f64]>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let np = py.import("numpy")?;
     let out = PyDict::new(py);
@@ -517,31 +570,29 @@ fn table<'py>(
             .map(|r| r.as_ref().err().map(ToString::to_string)),
     )?;
     out.set_item("error", np.call_method1("array", (errors_col, "object"))?)?;
-    let ok = |f: &dyn Fn(&RustResult) -> f64| -> Vec<f64> {
+    let ok = |f: &dyn Fn(&Metrics) -> f64| -> Vec<f64> {
         results
             .iter()
-            .map(|r| r.as_ref().map_or(f64::NAN, f))
+            .map(|r| r.as_ref().map_or(f64::NAN, |r| f(&r.report.metrics)))
             .collect()
     };
     let scalar: [(&str, &Column); 9] = [
-        ("rms_e1", &|r| r.metrics.rms_e1),
-        ("max_e1", &|r| r.metrics.max_e1),
-        ("max_e1_overall", &|r| r.metrics.max_e1_overall),
-        ("window_start", &|r| r.metrics.window_start),
-        ("saturation_share", &|r| r.metrics.saturation_share),
-        ("last_saturated", &|r| {
-            r.metrics.last_saturated.unwrap_or(f64::NAN)
-        }),
-        ("control_energy", &|r| r.metrics.control_energy),
-        ("bound_violations", &|r| r.metrics.bound_violations as f64),
-        ("samples", &|r| r.metrics.samples as f64),
+        ("rms_e1", &|m| m.rms_e1),
+        ("max_e1", &|m| m.max_e1),
+        ("max_e1_overall", &|m| m.max_e1_overall),
+        ("window_start", &|m| m.window_start),
+        ("saturation_share", &|m| m.saturation_share),
+        ("last_saturated", &|m| m.last_saturated.unwrap_or(f64::NAN)),
+        ("control_energy", &|m| m.control_energy),
+        ("bound_violations", &|m| m.bound_violations as f64),
+        ("samples", &|m| m.samples as f64),
     ];
     for (name, f) in scalar {
         out.set_item(name, PyArray1::from_vec(py, ok(f)))?;
     }
     let dof = results
         .iter()
-        .filter_map(|r| r.as_ref().ok().map(|r| r.log.dof))
+        .filter_map(|r| r.as_ref().ok().map(|r| r.report.metrics.limit.len()))
         .max()
         .unwrap_or(0);
     for j in 0..dof {
@@ -555,8 +606,8 @@ fn table<'py>(
         .iter()
         .enumerate()
         {
-            let col = ok(&|r| {
-                per_joint_metrics(&r.metrics)
+            let col = ok(&|m| {
+                per_joint_metrics(m)
                     .get(k)
                     .and_then(|(_, v)| v.get(j))
                     .copied()
@@ -566,17 +617,41 @@ fn table<'py>(
         }
     }
     monitor_columns(py, &out, results)?;
+    if let Some(durations) = logs {
+        let col = np.call_method1("empty", (results.len(), "object"))?;
+        for (i, (r, d)) in results.iter().zip(durations).enumerate() {
+            if let Ok(SweepRun {
+                result: Some(inner),
+                ..
+            }) = r
+            {
+                col.set_item(
+                    i,
+                    SimResult {
+                        inner: inner.clone(),
+                        duration: *d,
+                    },
+                )?;
+            }
+        }
+        out.set_item("result", col)?;
+    }
     Ok(out)
 }
 
-/// `satrise ARGS...`: the Rust CLI's `main_with`, run with the GIL released. Returns the exit
-/// code and what it wrote to stdout and stderr.
+/// `satrise ARGS...`: the Rust CLI's `main_with`, run with the GIL released and stopped by
+/// Ctrl-C (`KeyboardInterrupt`). Returns the exit code and what it wrote to stdout and
+/// stderr.
+///
+/// # Errors
+/// `KeyboardInterrupt`.
 #[pyfunction]
-pub fn cli_main(py: Python<'_>, args: Vec<String>) -> (i32, String, String) {
-    py.detach(|| {
+pub fn cli_main(py: Python<'_>, args: Vec<String>) -> PyResult<(i32, String, String)> {
+    run_interruptible(py, &Progress::Off, 0, |shared| {
         let mut out = Vec::new();
         let mut err = Vec::new();
-        let code = satrise_sim::cli::main_with(args, &mut out, &mut err);
+        let code =
+            satrise_sim::cli::main_with_cancel(args, &mut out, &mut err, Some(&shared.cancel));
         (
             code,
             String::from_utf8_lossy(&out).into_owned(),

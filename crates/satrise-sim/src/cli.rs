@@ -3,14 +3,17 @@
 use std::fmt::Write as _;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
 
 use clap::{Args, Parser, Subcommand};
 use nalgebra::{DVector, Dyn};
 use satrise_core::{Bounds, ConditionReport, DesignSpec, Gains, check_conditions, design_gains};
 
+use crate::plant::Plant as _;
 use crate::plot::Figure;
 use crate::scenario::{Scenario, ScenarioError};
-use crate::simulate::SimResult;
+use crate::simulate::{Budget, RunControl, SimResult, Storage};
+use crate::sink::{CsvSink, MemorySink, Tee, Thinned};
 
 /// Saturated RISE control: simulate, check and design gains.
 #[derive(Debug, Parser)]
@@ -109,6 +112,17 @@ pub fn main_with<I: IntoIterator<Item = String>>(
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> i32 {
+    main_with_cancel(args, out, err, None)
+}
+
+/// [`main_with`] whose runs stop (exit code 1, "cancelled") when `cancel` is set: how
+/// `python -m satrise` honours Ctrl-C.
+pub fn main_with_cancel<I: IntoIterator<Item = String>>(
+    args: I,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+    cancel: Option<&AtomicBool>,
+) -> i32 {
     let cli = match Cli::try_parse_from(std::iter::once("satrise".to_string()).chain(args)) {
         Ok(c) => c,
         Err(e) => {
@@ -126,9 +140,11 @@ pub fn main_with<I: IntoIterator<Item = String>>(
                 let _ = write!(out, "{}", crate::scenario::DEFAULT_SCENARIO);
                 return 0;
             }
-            run(scenario.as_deref(), &dir, out, err)
+            run(scenario.as_deref(), &dir, out, err, cancel)
         }
-        Command::Compare { scenario, out: dir } => compare_cmd(scenario.as_deref(), &dir, out),
+        Command::Compare { scenario, out: dir } => {
+            compare_cmd(scenario.as_deref(), &dir, out, cancel)
+        }
         Command::Gains(a) => gains(&a, out),
     };
     match result {
@@ -181,9 +197,16 @@ fn load(path: Option<&Path>) -> Result<(Scenario, PathBuf, String), String> {
     })
 }
 
-fn compare_cmd(path: Option<&Path>, dir: &Path, out: &mut dyn Write) -> Result<(), String> {
+fn compare_cmd(
+    path: Option<&Path>,
+    dir: &Path,
+    out: &mut dyn Write,
+    cancel: Option<&AtomicBool>,
+) -> Result<(), String> {
     let (scenario, base, name) = load(path)?;
-    let rows = crate::compare::compare(&scenario, &base).map_err(|e| e.to_string())?;
+    let builds = crate::compare::build_all(&scenario, &base).map_err(|e| e.to_string())?;
+    let rows =
+        crate::compare::run_all_with(builds, cancel, &mut |_| {}).map_err(|e| e.to_string())?;
     let table = crate::compare::table(&rows);
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let md = dir.join("compare.md");
@@ -197,32 +220,69 @@ fn compare_cmd(path: Option<&Path>, dir: &Path, out: &mut dyn Write) -> Result<(
     Ok(())
 }
 
+/// Plots of a long run show at most this many samples (the CSV keeps every logged one).
+const PLOT_POINTS: usize = 20_000;
+
+fn create_file(path: &Path) -> Result<std::io::BufWriter<std::fs::File>, String> {
+    std::fs::File::create(path)
+        .map(|f| std::io::BufWriter::with_capacity(1 << 16, f))
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// `satrise run`: the log and the monitor's series are streamed to CSV while the run goes
+/// (memory independent of the duration); the plots come from a thinned copy.
 fn run(
     path: Option<&Path>,
     dir: &Path,
     out: &mut dyn Write,
     err: &mut dyn Write,
+    cancel: Option<&AtomicBool>,
 ) -> Result<(), String> {
     let (scenario, base, name) = load(path)?;
     let mut built = scenario
         .build(&base)
         .map_err(|e: ScenarioError| e.to_string())?;
-    let started = std::time::Instant::now();
-    let result = built.run(&mut progress_bar()).map_err(|e| e.to_string())?;
-    let wall = started.elapsed().as_secs_f64();
-    let _ = writeln!(err, "simulated {} s in {wall:.3} s", built.options.duration);
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let csv = dir.join("log.csv");
-    std::fs::write(&csv, result.log.to_csv())
-        .map_err(|e| format!("cannot write {}: {e}", csv.display()))?;
+    let mon_csv = dir.join("monitor.csv");
+    let monitor =
+        built.options.monitor && built.external.is_none() && built.controller.satrise().is_some();
+    let mut sink = Tee(
+        CsvSink::new(
+            create_file(&csv)?,
+            if monitor {
+                Some(create_file(&mon_csv)?)
+            } else {
+                None
+            },
+        ),
+        Thinned::new(
+            MemorySink::default(),
+            Thinned::<MemorySink>::every_for(built_logged(&built), PLOT_POINTS),
+        ),
+    );
+    let started = std::time::Instant::now();
+    let mut bar = progress_bar();
+    // The run is the first 95 % of the bar, writing the plots the rest.
+    let mut run_progress = |f: f64| bar(0.95 * f);
+    let report = built
+        .run_into(
+            &mut sink,
+            &mut RunControl {
+                cancel,
+                ..RunControl::new(&mut run_progress)
+            },
+        )
+        .map_err(|e| e.to_string())?;
+    let wall = started.elapsed().as_secs_f64();
+    let _ = writeln!(err, "simulated {} s in {wall:.3} s", built.options.duration);
+    let result = SimResult::from_parts(report, sink.1.inner);
     let mut written = vec![csv];
-    if let Some(mon) = &result.monitor {
-        let p = dir.join("monitor.csv");
-        std::fs::write(&p, mon.to_csv())
-            .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
-        written.push(p);
+    if monitor {
+        written.push(mon_csv);
     }
     let plots = write_plots(&result, dir)?;
+    bar(1.0);
     let _ = write!(out, "{}", summary(&name, &result));
     for p in written {
         let _ = writeln!(out, "wrote {}", p.display());
@@ -231,6 +291,14 @@ fn run(
         let _ = writeln!(out, "wrote {}", p.display());
     }
     Ok(())
+}
+
+/// The number of samples a built scenario will log (0 when its options are invalid: the run
+/// then reports why).
+fn built_logged(built: &crate::scenario::Built) -> usize {
+    Budget::default()
+        .plan(&built.options, built.plant.dof(), Storage::None)
+        .map_or(0, |p| p.logged)
 }
 
 /// The summary table of a run.

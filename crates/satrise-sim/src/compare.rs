@@ -3,10 +3,12 @@
 
 use std::fmt::Write as _;
 use std::path::Path;
+use std::sync::atomic::AtomicBool;
 
 use crate::plot::Figure;
 use crate::scenario::{Built, Scenario, ScenarioError};
-use crate::simulate::SimResult;
+use crate::simulate::{RunControl, SimResult};
+use crate::sink::MemorySink;
 
 /// The measured outcome of one controller.
 #[derive(Debug, Clone)]
@@ -77,11 +79,33 @@ pub fn build_all(scenario: &Scenario, base: &Path) -> Result<Vec<Built>, Scenari
 /// # Errors
 /// The first run that fails.
 pub fn run_all(builds: Vec<Built>) -> Result<Vec<CompareRow>, ScenarioError> {
+    run_all_with(builds, None, &mut |_| {})
+}
+
+/// [`run_all`] that stops when `cancel` is set and calls `progress(runs_done)` after each
+/// run.
+///
+/// # Errors
+/// The first run that fails ([`crate::simulate::SimError::Cancelled`] when cancelled).
+pub fn run_all_with(
+    builds: Vec<Built>,
+    cancel: Option<&AtomicBool>,
+    progress: &mut dyn FnMut(usize),
+) -> Result<Vec<CompareRow>, ScenarioError> {
     builds
         .into_iter()
-        .map(|mut built| {
+        .enumerate()
+        .map(|(i, mut built)| {
             let name = built.controller.name().to_string();
-            let result = built.run(&mut |_| {})?;
+            let mut sink = MemorySink::default();
+            let mut quiet = |_| {};
+            let mut control = RunControl {
+                cancel,
+                ..RunControl::new(&mut quiet)
+            };
+            let report = built.run_into(&mut sink, &mut control)?;
+            let result = SimResult::from_parts(report, sink);
+            progress(i + 1);
             let (overshoot, settling_time) = overshoot_and_settling(&result);
             Ok(CompareRow {
                 name,

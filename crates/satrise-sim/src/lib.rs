@@ -35,4 +35,5 @@ pub mod rapier_plant;
 pub mod robot;
 pub mod scenario;
 pub mod simulate;
+pub mod sink;
 pub mod trajectory;

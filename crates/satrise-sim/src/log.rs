@@ -1,7 +1,5 @@
 //! The signals of a run, sample by sample, stored flat (row-major: sample, then joint).
 
-use std::fmt::Write as _;
-
 use nalgebra::{DVector, Dyn};
 use satrise_core::State;
 
@@ -27,6 +25,24 @@ pub struct LogRow<'a> {
     pub u_commanded: &'a DVector<f64>,
     /// Controller state `(w, s)`.
     pub state: &'a State<f64, Dyn>,
+}
+
+impl LogRow<'_> {
+    /// The per-joint signals in [`SIGNALS`] order.
+    pub fn signals(&self) -> [&[f64]; 10] {
+        [
+            self.q.as_slice(),
+            self.qdot.as_slice(),
+            self.qd.as_slice(),
+            self.qd_dot.as_slice(),
+            self.e1.as_slice(),
+            self.e2.as_slice(),
+            self.u.as_slice(),
+            self.u_commanded.as_slice(),
+            self.state.w.as_slice(),
+            self.state.s.as_slice(),
+        ]
+    }
 }
 
 /// Every logged signal of a run. Each signal is a flat vector of `len() * dof()` values,
@@ -94,8 +110,7 @@ impl Log {
     }
 
     /// Appends one sample.
-    #[allow(clippy::needless_pass_by_value)]
-    pub fn push(&mut self, row: LogRow<'_>) {
+    pub fn push(&mut self, row: &LogRow<'_>) {
         self.t.push(row.t);
         self.q.extend(row.q.iter());
         self.qdot.extend(row.qdot.iter());
@@ -147,25 +162,31 @@ impl Log {
     }
 
     /// The log as CSV: a header `t,q_0,..,q_{n-1},qdot_0,...` then one row per sample,
-    /// numbers in Rust's shortest round-trip form (so a reader recovers them exactly).
+    /// numbers in Rust's shortest round-trip form (so a reader recovers them exactly). For a
+    /// long run, stream instead with [`crate::sink::CsvSink`] or [`Log::write_csv`].
     pub fn to_csv(&self) -> String {
-        let mut out = String::from("t");
-        for name in SIGNALS {
-            for i in 0..self.dof {
-                let _ = write!(out, ",{name}_{i}");
-            }
-        }
-        out.push('\n');
+        let mut out = Vec::new();
+        // Writing to a Vec cannot fail.
+        let _ = self.write_csv(&mut out);
+        String::from_utf8(out).unwrap_or_default()
+    }
+
+    /// Writes [`Log::to_csv`] to `w` row by row.
+    ///
+    /// # Errors
+    /// The writer's error.
+    pub fn write_csv(&self, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+        w.write_all(crate::sink::log_csv_header(self.dof).as_bytes())?;
         for (k, t) in self.t.iter().enumerate() {
-            let _ = write!(out, "{t:?}");
+            write!(w, "{t:?}")?;
             for name in SIGNALS {
                 let sig = self.signal(name).unwrap_or(&[]);
                 for v in sig.iter().skip(k * self.dof).take(self.dof) {
-                    let _ = write!(out, ",{v:?}");
+                    write!(w, ",{v:?}")?;
                 }
             }
-            out.push('\n');
+            writeln!(w)?;
         }
-        out
+        Ok(())
     }
 }

@@ -122,7 +122,24 @@ impl MonitorReport {
     }
 }
 
-/// Accumulates the monitor along a run (allocates per sample only to append to its series).
+/// One sample of the monitor's series, handed to a [`crate::sink::Sink`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MonitorRow {
+    /// Time in s.
+    pub t: f64,
+    /// `V_L(t)` (31).
+    pub v_l: f64,
+    /// `P(t)` (29).
+    pub p: f64,
+    /// `||Nd(t)||`.
+    pub nd_norm: f64,
+    /// `||Nd'(t)||`.
+    pub nd_dot_norm: f64,
+}
+
+/// Accumulates the monitor along a run. It keeps running aggregates only (memory
+/// independent of the duration); each sample's values are returned by
+/// [`LyapunovMonitor::observe`] for a sink to store or stream.
 pub struct LyapunovMonitor<W> {
     gains: Gains<f64, Dyn>,
     e1: DVector<f64>,
@@ -139,6 +156,11 @@ pub struct LyapunovMonitor<W> {
     p: f64,
     m_lower: f64,
     m_upper: f64,
+    /// The previous sample's `(t, V_L)`, and `V_L(0)`.
+    prev: Option<(f64, f64)>,
+    v0: Option<f64>,
+    zeta_nd1: f64,
+    zeta_nd2: f64,
     report: MonitorReport,
 }
 
@@ -175,6 +197,10 @@ impl<W> LyapunovMonitor<W> {
             p: 0.0,
             m_lower: f64::INFINITY,
             m_upper: 0.0,
+            prev: None,
+            v0: None,
+            zeta_nd1: 0.0,
+            zeta_nd2: 0.0,
             report: MonitorReport {
                 t: vec![],
                 v_l: vec![],
@@ -204,7 +230,7 @@ impl<W> LyapunovMonitor<W> {
     }
 
     /// Adds the sample at `t` with the true state, the true acceleration and the
-    /// controller's state.
+    /// controller's state; returns the sample's row of the series.
     #[allow(clippy::too_many_arguments, clippy::similar_names)]
     pub fn observe<P: Plant<Workspace = W>>(
         &mut self,
@@ -214,7 +240,7 @@ impl<W> LyapunovMonitor<W> {
         qdot: &DVector<f64>,
         qddot: &DVector<f64>,
         state: &State<f64, Dyn>,
-    ) {
+    ) -> MonitorRow {
         self.nd
             .eval(truth.plant, truth.trajectory, truth.disturbance, t);
         let g = &self.gains;
@@ -269,18 +295,17 @@ impl<W> LyapunovMonitor<W> {
             self.m_lower = self.m_lower.min(lo);
             self.m_upper = self.m_upper.max(hi);
         }
-        if let Some(prev) = self.last_pdot {
-            let dt = t - self.report.t.last().copied().unwrap_or(t);
-            self.p_integral += 0.5 * (prev + integrand) * dt;
+        if let (Some(prev), Some((tp, _))) = (self.last_pdot, self.prev) {
+            self.p_integral += 0.5 * (prev + integrand) * (t - tp);
         }
         self.last_pdot = Some(integrand);
         self.p = boundary + self.p_integral;
         let v = sum_lc + 0.5 * rmr + 0.5 * s_sq + self.p;
         let clamped = state.w.iter().any(|w| w.abs() >= 1.0);
         let rep = &mut self.report;
-        let scale = rep.v_l.first().copied().unwrap_or(v).abs().max(1e-12);
+        let scale = self.v0.get_or_insert(v).abs().max(1e-12);
         let tol = rep.tolerance * scale;
-        if let (Some(&prev), Some(&tp)) = (rep.v_l.last(), rep.t.last()) {
+        if let Some((tp, prev)) = self.prev {
             let inc = v - prev;
             if inc > rep.v_increase_max.0 {
                 rep.v_increase_max = (inc, tp);
@@ -305,21 +330,27 @@ impl<W> LyapunovMonitor<W> {
         if self.p < -tol {
             rep.p_nonnegative = false;
         }
-        rep.t.push(t);
-        rep.v_l.push(v);
-        rep.p.push(self.p);
-        rep.nd_norm.push(self.nd.nd.norm());
-        rep.nd_dot_norm.push(self.nd.nd_dot.norm());
+        self.prev = Some((t, v));
+        let row = MonitorRow {
+            t,
+            v_l: v,
+            p: self.p,
+            nd_norm: self.nd.nd.norm(),
+            nd_dot_norm: self.nd.nd_dot.norm(),
+        };
+        self.zeta_nd1 = self.zeta_nd1.max(row.nd_norm);
+        self.zeta_nd2 = self.zeta_nd2.max(row.nd_dot_norm);
+        row
     }
 
-    /// The report, with (23)-(26) checked against the bounds measured along the run.
+    /// The report, with (23)-(26) checked against the bounds measured along the run (over
+    /// every sample). Its series are empty: a [`crate::sink::MemorySink`] fills them.
     pub fn finish(mut self) -> MonitorReport {
         let rep = &mut self.report;
-        let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
         rep.measured_bounds = Bounds {
             m_lower: self.m_lower,
-            zeta_nd1: max(&rep.nd_norm),
-            zeta_nd2: max(&rep.nd_dot_norm),
+            zeta_nd1: self.zeta_nd1,
+            zeta_nd2: self.zeta_nd2,
         };
         rep.m_upper = self.m_upper;
         rep.origin_rate = origin_rate_of(&self.gains, self.m_lower)

@@ -22,7 +22,11 @@ use crate::plant::Plant;
 use crate::plants::{Link, NLinkArm, NLinkError, Pendulum, TwoLinkArm};
 use crate::rapier_plant::RapierPlant;
 use crate::robot::{ModelOptions, RobotError, UrdfPlant};
-use crate::simulate::{ControlMode, SimError, SimOptions, SimResult, Simulation};
+use crate::simulate::{
+    Budget, ControlMode, RunControl, RunReport, SimError, SimOptions, SimResult, Simulation,
+    Storage,
+};
+use crate::sink::{MemorySink, Sink};
 use crate::trajectory::{JointSpec, JointTrajectory, PointToPoint, SmoothSine};
 
 /// The embedded default scenario (TOML).
@@ -1069,6 +1073,18 @@ impl Scenario {
                 ));
             }
         };
+        // The work budget does not depend on where the log goes; its storage half is checked
+        // when the run starts, against the sink it is given.
+        if options.duration.is_finite()
+            && options.duration > 0.0
+            && s.period.is_finite()
+            && s.period > 0.0
+            && s.substeps > 0
+        {
+            Budget::default()
+                .plan(&options, n, Storage::None)
+                .map_err(ScenarioError::Simulation)?;
+        }
         Ok(Built {
             external,
             model: ScaledModel {
@@ -1086,32 +1102,44 @@ impl Scenario {
 }
 
 impl Built {
-    /// Runs the built scenario.
+    /// Runs the built scenario, keeping every logged sample in memory.
     ///
     /// # Errors
     /// [`ScenarioError::Simulation`] when the run fails.
     pub fn run(&mut self, progress: &mut dyn FnMut(f64)) -> Result<SimResult, ScenarioError> {
+        let mut sink = MemorySink::default();
+        let report = self.run_into(&mut sink, &mut RunControl::new(progress))?;
+        Ok(SimResult::from_parts(report, sink))
+    }
+
+    /// Runs the built scenario with its logged samples going to `sink`, watched and
+    /// cancellable through `control`.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Simulation`] when the run fails, is over budget or is cancelled.
+    pub fn run_into(
+        &mut self,
+        sink: &mut dyn Sink,
+        control: &mut RunControl<'_>,
+    ) -> Result<RunReport, ScenarioError> {
         let sim = Simulation {
             plant: &self.plant,
             model: &self.model,
             trajectory: &self.trajectory,
             disturbance: &self.disturbance,
         };
-        match self.external.as_mut() {
-            Some(engine) => sim.run_external(
-                engine,
-                &mut self.controller,
-                self.sensor.as_mut(),
-                &self.options,
-                progress,
-            ),
-            None => sim.run(
-                &mut self.controller,
-                self.sensor.as_mut(),
-                &self.options,
-                progress,
-            ),
-        }
+        let external = self
+            .external
+            .as_mut()
+            .map(|e| e as &mut dyn crate::external::ExternalPlant);
+        sim.run_into(
+            external,
+            &mut self.controller,
+            self.sensor.as_mut(),
+            &self.options,
+            sink,
+            control,
+        )
         .map_err(ScenarioError::Simulation)
     }
 }

@@ -1,6 +1,8 @@
 //! The closed loop: a plant, the controller's (possibly different) model, a desired
 //! trajectory, a disturbance and a sensor, run in sampled or continuous mode.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use nalgebra::{DMatrix, DVector, Dyn};
 use satrise_core::{Sample, State};
 
@@ -8,12 +10,12 @@ use crate::controllers::{AnyController, ControlInput, Needs};
 
 use crate::disturbance::{Disturbance, DisturbanceSample};
 use crate::external::ExternalPlant;
-use crate::integrator::Rk4;
 use crate::log::{Log, LogRow};
 use crate::measurement::Sensor;
-use crate::metrics::{Metrics, MetricsOptions};
+use crate::metrics::{Metrics, MetricsAccumulator, MetricsOptions};
 use crate::monitor::{LyapunovMonitor, MonitorReport, Truth};
 use crate::plant::Plant;
+use crate::sink::{MemorySink, Sink};
 use crate::trajectory::{Trajectory, TrajectorySample};
 
 /// How the controller is run against the plant.
@@ -67,6 +69,23 @@ pub enum SimError {
     /// An option or buffer is inconsistent (sizes, non-positive times).
     #[error("invalid simulation setup: {0}")]
     Invalid(String),
+    /// The run would exceed its work or storage budget ([`Budget`]); checked before anything
+    /// runs.
+    #[error(
+        "{keys}: the run needs {needed:.3e} {unit}, over the budget of {limit:.3e} {unit} ({hint})"
+    )]
+    OverBudget {
+        /// The scenario keys that set the size, e.g. `"simulation.duration, simulation.period"`.
+        keys: &'static str,
+        /// What the run needs.
+        needed: f64,
+        /// The budget.
+        limit: f64,
+        /// The unit of `needed` and `limit`.
+        unit: &'static str,
+        /// What to change.
+        hint: &'static str,
+    },
     /// The plant state became non-finite.
     #[error("simulation diverged at t = {t:.6} s: {signal} is not finite")]
     Diverged {
@@ -83,6 +102,25 @@ pub enum SimError {
         /// The core's error.
         source: satrise_core::Error,
     },
+    /// The run was cancelled through [`RunControl::cancel`].
+    #[error("cancelled at t = {t:.6} s")]
+    Cancelled {
+        /// Simulated time reached, s.
+        t: f64,
+    },
+    /// The sink could not store or write a sample.
+    #[error("cannot write the run's output: {0}")]
+    Output(String),
+}
+
+/// The outcome of a run whose samples went to a [`Sink`]: what is kept whatever the sink.
+#[derive(Debug, Clone)]
+pub struct RunReport {
+    /// Tracking and torque metrics (over every sample).
+    pub metrics: Metrics,
+    /// The Lyapunov monitor's report (when enabled); its series are empty (they went to the
+    /// sink).
+    pub monitor: Option<MonitorReport>,
 }
 
 /// The outcome of a run.
@@ -92,8 +130,161 @@ pub struct SimResult {
     pub log: Log,
     /// Tracking and torque metrics.
     pub metrics: Metrics,
-    /// The Lyapunov monitor's report (when enabled).
+    /// The Lyapunov monitor's report (when enabled), with its series at the logged samples.
     pub monitor: Option<MonitorReport>,
+}
+
+impl SimResult {
+    /// Joins a [`RunReport`] with the [`MemorySink`] that received its samples.
+    pub fn from_parts(report: RunReport, sink: MemorySink) -> Self {
+        let MemorySink { log, monitor } = sink;
+        let monitor = report.monitor.map(|mut r| {
+            monitor.into_report(&mut r);
+            r
+        });
+        Self {
+            log,
+            metrics: report.metrics,
+            monitor,
+        }
+    }
+}
+
+/// Where the logged samples of a run are kept, for [`Budget::plan`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Storage {
+    /// In memory ([`MemorySink`]).
+    Memory,
+    /// Streamed to files ([`crate::sink::CsvSink`]).
+    File,
+    /// Not kept ([`crate::sink::NullSink`]).
+    None,
+}
+
+/// Limits checked before a run starts, so that a mistyped duration or step is a clear error
+/// instead of an allocation failure, a wrapped sample count or a run that never ends.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Budget {
+    /// Plant steps times joints (`samples x substeps x dof`): the work of a run. Default
+    /// `1e10`, about an hour of one core on the two-link arm.
+    pub max_work: f64,
+    /// Bytes of a log kept in memory (8 bytes a number). Default 4 GiB.
+    pub max_memory_bytes: f64,
+    /// Estimated bytes of a log streamed to files (24 bytes a number). Default 64 GB.
+    pub max_file_bytes: f64,
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Self {
+            max_work: 1e10,
+            max_memory_bytes: 4.0 * 1024.0 * 1024.0 * 1024.0,
+            max_file_bytes: 64e9,
+        }
+    }
+}
+
+/// The sizes of a run that passed its [`Budget`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plan {
+    /// Control period (sampled) or RK4 step (continuous), s.
+    pub dt: f64,
+    /// Plant steps per sample.
+    pub substeps: usize,
+    /// Samples after the initial one: the run visits `t_k = k dt` for `k = 0..=samples`.
+    pub samples: usize,
+    /// Logged samples.
+    pub logged: usize,
+}
+
+impl Budget {
+    /// Checks `options` (already validated: finite positive times, `substeps >= 1`) for `dof`
+    /// joints against the budget, with arithmetic that cannot wrap.
+    ///
+    /// # Errors
+    /// [`SimError::OverBudget`] naming the scenario keys that set the exceeded size.
+    pub fn plan(
+        &self,
+        options: &SimOptions,
+        dof: usize,
+        storage: Storage,
+    ) -> Result<Plan, SimError> {
+        let (dt, substeps) = match options.mode {
+            ControlMode::Sampled {
+                period, substeps, ..
+            } => (period, substeps),
+            ControlMode::Continuous { step } => (step, 1),
+        };
+        let samples = (options.duration / dt).round().max(1.0);
+        let work = samples * substeps as f64 * dof.max(1) as f64;
+        if work.is_nan() || work > self.max_work {
+            return Err(SimError::OverBudget {
+                keys: "simulation.duration, simulation.period, simulation.substeps",
+                needed: work,
+                limit: self.max_work,
+                unit: "joint-steps",
+                hint: "shorten the run or lengthen the period",
+            });
+        }
+        // work <= max_work bounds samples, so the casts below are exact.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let samples = samples as usize;
+        let logged = samples / options.decimation.max(1) + 1;
+        let numbers = (1 + 10 * dof + if options.monitor { 5 } else { 0 }) as f64;
+        let (bytes, limit, unit) = match storage {
+            Storage::Memory => (
+                logged as f64 * numbers * 8.0,
+                self.max_memory_bytes,
+                "bytes of memory",
+            ),
+            Storage::File => (
+                logged as f64 * numbers * 24.0,
+                self.max_file_bytes,
+                "bytes of files",
+            ),
+            Storage::None => (0.0, f64::INFINITY, "bytes"),
+        };
+        if bytes.is_nan() || bytes > limit {
+            return Err(SimError::OverBudget {
+                keys: "simulation.duration, simulation.period, simulation.decimation",
+                needed: bytes,
+                limit,
+                unit,
+                hint: "raise simulation.decimation, or stream the log to a file (satrise run)",
+            });
+        }
+        Ok(Plan {
+            dt,
+            substeps,
+            samples,
+            logged,
+        })
+    }
+}
+
+/// How a caller watches and stops a run.
+pub struct RunControl<'a> {
+    /// Checked at every sample; when set, the run stops with [`SimError::Cancelled`].
+    pub cancel: Option<&'a AtomicBool>,
+    /// Called with the fraction done (0 to 1) about a hundred times, and at the end.
+    pub progress: &'a mut dyn FnMut(f64),
+    /// The budget checked before the run.
+    pub budget: Budget,
+}
+
+impl<'a> RunControl<'a> {
+    /// A run reporting to `progress`, without cancellation, with the default budget.
+    pub fn new(progress: &'a mut dyn FnMut(f64)) -> Self {
+        Self {
+            cancel: None,
+            progress,
+            budget: Budget::default(),
+        }
+    }
+
+    fn cancelled(&self) -> bool {
+        self.cancel.is_some_and(|c| c.load(Ordering::Relaxed))
+    }
 }
 
 /// Buffers of one evaluation point (a sample or an RK4 stage). Allocated once per run.
@@ -115,6 +306,11 @@ struct Point<Wp, Wm> {
     net: DVector<f64>,
     qddot: DVector<f64>,
     dist: DisturbanceSample,
+    /// `d(d_t)`: the disturbance is a function of time only, so RK4 stages 2 and 3 (both at
+    /// `t + h/2`) and a step's last stage and the next step's first (both at `t_{k+1}`)
+    /// evaluate it once.
+    d: DVector<f64>,
+    d_t: f64,
     reference: TrajectorySample,
     state: State<f64, Dyn>,
     deriv: State<f64, Dyn>,
@@ -141,11 +337,51 @@ impl<Wp, Wm> Point<Wp, Wm> {
             net: v(),
             qddot: v(),
             dist: DisturbanceSample::new(n),
+            d: v(),
+            d_t: f64::NAN,
             reference: TrajectorySample::new(n),
             state: State { w: v(), s: v() },
             deriv: State { w: v(), s: v() },
         }
     }
+}
+
+/// RK4 stage buffers of the packed state.
+struct Stages {
+    k1: DVector<f64>,
+    k2: DVector<f64>,
+    k3: DVector<f64>,
+    k4: DVector<f64>,
+    xs: DVector<f64>,
+}
+
+impl Stages {
+    fn new(dim: usize) -> Self {
+        let v = || DVector::zeros(dim);
+        Self {
+            k1: v(),
+            k2: v(),
+            k3: v(),
+            k4: v(),
+            xs: v(),
+        }
+    }
+}
+
+/// The loop's state between samples: the packed ODE state, the evaluation points, the RK4
+/// stages and the torques held for a one-sample delay.
+struct LoopState<Wp, Wm> {
+    /// `[q; q']` (sampled, external) or `[q; q'; w; s]` (continuous).
+    x: DVector<f64>,
+    /// The sample point: measurement, model terms, controller output.
+    p: Point<Wp, Wm>,
+    /// The RK4 stages' point.
+    stage: Point<Wp, Wm>,
+    rk: Stages,
+    held: DVector<f64>,
+    held_cmd: DVector<f64>,
+    out: DVector<f64>,
+    cmd: DVector<f64>,
 }
 
 /// The closed loop of one plant, one controller model and one controller.
@@ -178,6 +414,20 @@ fn clamp_torque(tau: &mut DVector<f64>, limit: Option<&DVector<f64>>) {
     if let Some(lim) = limit {
         tau.zip_apply(lim, |t, l| *t = t.clamp(-l, l));
     }
+}
+
+fn output_error(e: &std::io::Error) -> SimError {
+    SimError::Output(e.to_string())
+}
+
+/// What stays fixed through one run.
+struct RunSetup<'r> {
+    plan: Plan,
+    /// Plant step `dt / substeps`.
+    h: f64,
+    delay: bool,
+    continuous: bool,
+    limit: Option<&'r DVector<f64>>,
 }
 
 impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
@@ -293,8 +543,13 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
         p: &mut Point<P::Workspace, Mo::Workspace>,
         t: f64,
     ) -> Result<(), SimError> {
-        self.disturbance.value(t, &mut p.dist, &mut p.net);
-        p.net.zip_apply(&p.tau, |n, tau| *n = tau - *n);
+        // Bitwise time equality: the same time always gives the same d(t).
+        #[allow(clippy::float_cmp)]
+        if p.d_t != t {
+            self.disturbance.value(t, &mut p.dist, &mut p.d);
+            p.d_t = t;
+        }
+        p.net.zip_zip_apply(&p.tau, &p.d, |n, tau, d| *n = tau - d);
         if self
             .plant
             .forward_dynamics(&mut p.plant_ws, &p.q, &p.qdot, &p.net, &mut p.qddot)
@@ -361,17 +616,196 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
         Ok(())
     }
 
+    /// One classical RK4 step of size `h` from `(t0, x)`, with `k1 = f(t0, x)` already in
+    /// `lp.rk.k1`: stages at `t0 + h/2` (twice) and at `t1`, the next step's start time
+    /// exactly (so its `d(t)` is shared with the next step's first stage).
+    fn rk4_from_k1(
+        &self,
+        controller: &mut AnyController,
+        lp: &mut LoopState<P::Workspace, Mo::Workspace>,
+        setup: &RunSetup<'_>,
+        t0: f64,
+        t1: f64,
+    ) -> Result<(), SimError> {
+        let (h, c, lim) = (setup.h, setup.continuous, setup.limit);
+        let half = 0.5 * h;
+        let rk = &mut lp.rk;
+        rk.xs.copy_from(&lp.x);
+        rk.xs.axpy(half, &rk.k1, 1.0);
+        self.rhs(
+            controller,
+            &mut lp.stage,
+            c,
+            lim,
+            t0 + half,
+            &rk.xs,
+            &mut rk.k2,
+        )?;
+        rk.xs.copy_from(&lp.x);
+        rk.xs.axpy(half, &rk.k2, 1.0);
+        self.rhs(
+            controller,
+            &mut lp.stage,
+            c,
+            lim,
+            t0 + half,
+            &rk.xs,
+            &mut rk.k3,
+        )?;
+        rk.xs.copy_from(&lp.x);
+        rk.xs.axpy(h, &rk.k3, 1.0);
+        self.rhs(controller, &mut lp.stage, c, lim, t1, &rk.xs, &mut rk.k4)?;
+        // x += h/6 (k1 + 2 k2 + 2 k3 + k4), accumulated in k1.
+        rk.k1.axpy(2.0, &rk.k2, 1.0);
+        rk.k1.axpy(2.0, &rk.k3, 1.0);
+        rk.k1 += &rk.k4;
+        lp.x.axpy(h / 6.0, &rk.k1, 1.0);
+        Ok(())
+    }
+
+    /// The controller at sample `k` (time `t`): measure, evaluate the model terms, update,
+    /// and put the commanded and applied (held, clamped) torques into `lp.p`.
+    fn control_sample(
+        &self,
+        controller: &mut AnyController,
+        sensor: Option<&mut Sensor>,
+        lp: &mut LoopState<P::Workspace, Mo::Workspace>,
+        setup: &RunSetup<'_>,
+        t: f64,
+    ) -> Result<(), SimError> {
+        let n = lp.p.q.len();
+        let p = &mut lp.p;
+        if setup.continuous {
+            self.model_terms(
+                p,
+                t,
+                None,
+                Needs {
+                    inertia: true,
+                    ..Needs::default()
+                },
+            );
+            if let Some(sat) = controller.satrise_mut() {
+                let sample = Sample {
+                    q: &p.q_meas,
+                    q_dot: &p.qdot_meas,
+                    qd: &p.reference.q,
+                    qd_dot: &p.reference.qd,
+                    m: &p.m,
+                    m_dot: &p.m_dot,
+                };
+                p.state.w.copy_from(&lp.x.rows(2 * n, n));
+                p.state.s.copy_from(&lp.x.rows(3 * n, n));
+                sat.set_state(&p.state)
+                    .map_err(|source| SimError::Controller { t, source })?;
+                let sig = sat
+                    .derivative(&p.state, &sample, &mut p.deriv)
+                    .map_err(|source| SimError::Controller { t, source })?;
+                p.commanded.copy_from(&sig.u);
+                p.tau.copy_from(&sig.u);
+            }
+        } else {
+            let needs = controller.needs();
+            self.model_terms(p, t, sensor, needs);
+            let input = ControlInput {
+                q: &p.q_meas,
+                q_dot: &p.qdot_meas,
+                qd: &p.reference.q,
+                qd_dot: &p.reference.qd,
+                qd_ddot: &p.reference.qdd,
+                m: &p.m,
+                m_dot: &p.m_dot,
+                bias: &p.bias,
+                gravity: &p.gravity,
+                feedforward: &p.feedforward,
+            };
+            controller
+                .update(&input, setup.plan.dt, &mut lp.cmd, &mut lp.out)
+                .map_err(|source| SimError::Controller { t, source })?;
+            if setup.delay {
+                p.commanded.copy_from(&lp.held_cmd);
+                p.tau.copy_from(&lp.held);
+                lp.held_cmd.copy_from(&lp.cmd);
+                lp.held.copy_from(&lp.out);
+            } else {
+                p.commanded.copy_from(&lp.cmd);
+                p.tau.copy_from(&lp.out);
+            }
+        }
+        clamp_torque(&mut p.tau, setup.limit);
+        Ok(())
+    }
+
+    /// Advances the plant (and, continuous, the controller state) from sample `t = t_k` to
+    /// `t_next = t_{k+1}` in `substeps` RK4 steps, or through the external engine. With
+    /// `k1_ready`, the first step's `k1` is already in `lp.rk.k1`.
+    #[allow(clippy::too_many_arguments)]
+    fn advance<'e>(
+        &self,
+        external: Option<&mut (dyn ExternalPlant + 'e)>,
+        controller: &mut AnyController,
+        lp: &mut LoopState<P::Workspace, Mo::Workspace>,
+        setup: &RunSetup<'_>,
+        t: f64,
+        t_next: f64,
+        mut k1_ready: bool,
+    ) -> Result<(), SimError> {
+        let n = lp.p.q.len();
+        let h = setup.h;
+        lp.stage.tau.copy_from(&lp.p.tau);
+        if let Some(engine) = external {
+            for j in 0..setup.plan.substeps {
+                #[allow(clippy::cast_precision_loss)]
+                let tj = t + j as f64 * h;
+                let st = &mut lp.stage;
+                self.disturbance.value(tj, &mut st.dist, &mut st.net);
+                st.net.zip_apply(&st.tau, |n, tau| *n = tau - *n);
+                engine.step(&st.net, h).map_err(|_| SimError::Diverged {
+                    t: tj,
+                    signal: "external plant state",
+                })?;
+            }
+            engine.state(&mut lp.stage.q, &mut lp.stage.qdot);
+            lp.x.rows_mut(0, n).copy_from(&lp.stage.q);
+            lp.x.rows_mut(n, n).copy_from(&lp.stage.qdot);
+            return Ok(());
+        }
+        for j in 0..setup.plan.substeps {
+            #[allow(clippy::cast_precision_loss)]
+            let tj = t + j as f64 * h;
+            #[allow(clippy::cast_precision_loss)]
+            let tj1 = if j + 1 == setup.plan.substeps {
+                t_next
+            } else {
+                t + (j + 1) as f64 * h
+            };
+            if !k1_ready {
+                let (c, lim) = (setup.continuous, setup.limit);
+                self.rhs(controller, &mut lp.stage, c, lim, tj, &lp.x, &mut lp.rk.k1)?;
+            }
+            k1_ready = false;
+            self.rk4_from_k1(controller, lp, setup, tj, tj1)?;
+        }
+        if setup.continuous {
+            lp.x.rows_mut(2 * n, 2 * n)
+                .apply(|v| *v = v.clamp(-1.0, 1.0));
+        }
+        Ok(())
+    }
+
     /// Runs the closed loop with `controller` (reset first) and an optional `sensor`
-    /// (sampled mode only). Calls `progress(fraction)` about a hundred times.
+    /// (sampled mode only), keeping every logged sample in memory. Calls `progress(fraction)`
+    /// about a hundred times.
     ///
     /// Sampled mode, at each sample `t_k = k T`: measure, evaluate `M`, `Mdot` of the
     /// controller's model at the measurement, update the controller, hold its torque (or the
     /// previous one, with `delay`) through the actuator clamp over `substeps` RK4 steps.
     ///
     /// # Errors
-    /// [`SimError::Invalid`] for inconsistent sizes or options, [`SimError::Diverged`] when
-    /// the plant state becomes non-finite (naming the time and signal),
-    /// [`SimError::Controller`] when the controller refuses a sample.
+    /// [`SimError::Invalid`] for inconsistent sizes or options, [`SimError::OverBudget`] for
+    /// a run over the default [`Budget`], [`SimError::Diverged`] when the plant state becomes
+    /// non-finite (naming the time and signal), [`SimError::Controller`] when the controller
+    /// refuses a sample.
     pub fn run(
         &self,
         controller: &mut AnyController,
@@ -379,7 +813,16 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
         options: &SimOptions,
         progress: &mut dyn FnMut(f64),
     ) -> Result<SimResult, SimError> {
-        self.run_impl(None, controller, sensor, options, progress)
+        let mut sink = MemorySink::default();
+        let report = self.run_into(
+            None,
+            controller,
+            sensor,
+            options,
+            &mut sink,
+            &mut RunControl::new(progress),
+        )?;
+        Ok(SimResult::from_parts(report, sink))
     }
 
     /// [`Simulation::run`] against an independent physics engine: `external` is the true
@@ -398,166 +841,201 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
         options: &SimOptions,
         progress: &mut dyn FnMut(f64),
     ) -> Result<SimResult, SimError> {
-        check_len("external plant", external.dof(), self.plant.dof())?;
-        if matches!(options.mode, ControlMode::Continuous { .. }) {
-            return Err(SimError::Invalid(
-                "an external physics engine needs the sampled mode".into(),
-            ));
-        }
-        let options = SimOptions {
-            monitor: false,
-            ..options.clone()
-        };
-        self.run_impl(Some(external), controller, sensor, &options, progress)
+        let mut sink = MemorySink::default();
+        let report = self.run_into(
+            Some(external),
+            controller,
+            sensor,
+            options,
+            &mut sink,
+            &mut RunControl::new(progress),
+        )?;
+        Ok(SimResult::from_parts(report, sink))
     }
 
-    #[allow(clippy::too_many_lines)]
-    fn run_impl(
+    /// The general run: the true plant is ours (RK4) or `external`; every logged sample goes
+    /// to `sink`; `control` reports progress, cancels, and sets the [`Budget`] checked
+    /// (against the sink's [`Sink::storage`]) before anything runs. The sink is finished
+    /// also when the run fails, so a file keeps what was simulated.
+    ///
+    /// # Errors
+    /// As [`Simulation::run`] and [`Simulation::run_external`], [`SimError::Cancelled`] when
+    /// `control.cancel` is set, [`SimError::Output`] when the sink fails.
+    pub fn run_into(
         &self,
         mut external: Option<&mut dyn ExternalPlant>,
         controller: &mut AnyController,
         mut sensor: Option<&mut Sensor>,
         options: &SimOptions,
-        progress: &mut dyn FnMut(f64),
-    ) -> Result<SimResult, SimError> {
-        self.validate(controller, sensor.as_deref(), options)?;
+        sink: &mut dyn Sink,
+        control: &mut RunControl<'_>,
+    ) -> Result<RunReport, SimError> {
         let n = self.plant.dof();
-        let (dt, substeps, delay) = match options.mode {
-            ControlMode::Sampled {
-                period,
-                substeps,
-                delay,
-            } => (period, substeps, delay),
-            ControlMode::Continuous { step } => (step, 1, false),
-        };
+        if let Some(engine) = external.as_deref() {
+            check_len("external plant", engine.dof(), n)?;
+            if matches!(options.mode, ControlMode::Continuous { .. }) {
+                return Err(SimError::Invalid(
+                    "an external physics engine needs the sampled mode".into(),
+                ));
+            }
+        }
+        self.validate(controller, sensor.as_deref(), options)?;
+        let monitor_on = options.monitor && external.is_none() && controller.satrise().is_some();
+        let plan = control.budget.plan(
+            &SimOptions {
+                monitor: monitor_on,
+                ..options.clone()
+            },
+            n,
+            sink.storage(),
+        )?;
         let continuous = matches!(options.mode, ControlMode::Continuous { .. });
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let samples = (options.duration / dt).round().max(1.0) as usize;
+        #[allow(clippy::cast_precision_loss)]
+        let setup = RunSetup {
+            plan,
+            h: plan.dt / plan.substeps as f64,
+            delay: matches!(options.mode, ControlMode::Sampled { delay: true, .. }),
+            continuous,
+            limit: options.actuator_limit.as_ref(),
+        };
         controller.reset();
         if let Some(s) = sensor.as_deref_mut() {
             s.reset();
         }
-        let limit = options.actuator_limit.as_ref();
-        let mut p = Point::new(n, self.plant.workspace(), self.model.workspace());
-        let mut stage = Point::new(n, self.plant.workspace(), self.model.workspace());
-        let needs = controller.needs();
-        let limits = controller
-            .bound()
-            .cloned()
-            .or_else(|| options.actuator_limit.clone())
-            .unwrap_or_else(|| DVector::from_element(n, f64::INFINITY));
-        let mut log = Log::new(n, samples / options.decimation + 1);
-        let mut metrics = Metrics::new(limits, options.metrics.clone(), options.duration);
-        let mut monitor = match (options.monitor, controller.satrise()) {
-            (true, Some(c)) => Some(LyapunovMonitor::new(self.plant, c.gains())),
-            _ => None,
-        };
-        let dim = if continuous { 4 * n } else { 2 * n };
-        let mut x = DVector::zeros(dim);
-        x.rows_mut(0, n).copy_from(&options.q0);
-        x.rows_mut(n, n).copy_from(&options.qdot0);
-        let mut rk4 = Rk4::new(dim);
         if let Some(engine) = external.as_deref_mut() {
             engine
                 .reset(&options.q0, &options.qdot0)
                 .map_err(|e| SimError::Invalid(format!("external plant: {e}")))?;
         }
-        let mut held = DVector::zeros(n);
-        let mut held_cmd = DVector::zeros(n);
-        let mut out = DVector::zeros(n);
-        let mut cmd = DVector::zeros(n);
+        let limits = controller
+            .bound()
+            .cloned()
+            .or_else(|| options.actuator_limit.clone())
+            .unwrap_or_else(|| DVector::from_element(n, f64::INFINITY));
+        let mut metrics = Metrics::new(limits, options.metrics.clone(), options.duration);
+        let mut monitor = match (monitor_on, controller.satrise()) {
+            (true, Some(c)) => Some(LyapunovMonitor::new(self.plant, c.gains())),
+            _ => None,
+        };
+        let dim = if continuous { 4 * n } else { 2 * n };
+        let mut lp = LoopState {
+            x: DVector::zeros(dim),
+            p: Point::new(n, self.plant.workspace(), self.model.workspace()),
+            stage: Point::new(n, self.plant.workspace(), self.model.workspace()),
+            rk: Stages::new(dim),
+            held: DVector::zeros(n),
+            held_cmd: DVector::zeros(n),
+            out: DVector::zeros(n),
+            cmd: DVector::zeros(n),
+        };
+        lp.x.rows_mut(0, n).copy_from(&options.q0);
+        lp.x.rows_mut(n, n).copy_from(&options.qdot0);
+        sink.begin(n, monitor.is_some(), plan.logged)
+            .map_err(|e| output_error(&e))?;
+        let looped = self.sample_loop(
+            external,
+            controller,
+            sensor,
+            &mut lp,
+            &setup,
+            options.decimation,
+            &mut metrics,
+            monitor.as_mut(),
+            sink,
+            control,
+        );
+        let finished = sink.finish().map_err(|e| output_error(&e));
+        looped?;
+        finished?;
+        (control.progress)(1.0);
+        Ok(RunReport {
+            metrics: metrics.finish(),
+            monitor: monitor.map(LyapunovMonitor::finish),
+        })
+    }
+
+    /// The samples `k = 0..=samples`: control, observe (monitor, metrics, sink), advance.
+    #[allow(clippy::too_many_arguments)]
+    fn sample_loop(
+        &self,
+        mut external: Option<&mut dyn ExternalPlant>,
+        controller: &mut AnyController,
+        mut sensor: Option<&mut Sensor>,
+        lp: &mut LoopState<P::Workspace, Mo::Workspace>,
+        setup: &RunSetup<'_>,
+        decimation: usize,
+        metrics: &mut MetricsAccumulator,
+        mut monitor: Option<&mut LyapunovMonitor<P::Workspace>>,
+        sink: &mut dyn Sink,
+        control: &mut RunControl<'_>,
+    ) -> Result<(), SimError> {
+        let n = lp.p.q.len();
+        let samples = setup.plan.samples;
+        let progress_every = (samples / 100).max(1);
+        // Our RK4 in sampled mode: the first stage of the step after a sample is the plant's
+        // acceleration under the torque just computed, which is also what the monitor needs.
+        let shared_k1 = external.is_none() && !setup.continuous;
+        let zero = DVector::zeros(n);
         let zero_state = State::<f64, Dyn> {
             w: DVector::zeros(n),
             s: DVector::zeros(n),
         };
-        let zero = DVector::zeros(n);
-        let progress_every = (samples / 100).max(1);
-        #[allow(clippy::cast_precision_loss)]
-        let h = dt / substeps as f64;
-
         for k in 0..=samples {
             #[allow(clippy::cast_precision_loss)]
-            let t = k as f64 * dt;
-            p.q.copy_from(&x.rows(0, n));
-            p.qdot.copy_from(&x.rows(n, n));
-            if !finite(&p.q) {
+            let t = k as f64 * setup.plan.dt;
+            if control.cancelled() {
+                return Err(SimError::Cancelled { t });
+            }
+            lp.p.q.copy_from(&lp.x.rows(0, n));
+            lp.p.qdot.copy_from(&lp.x.rows(n, n));
+            if !finite(&lp.p.q) {
                 return Err(SimError::Diverged { t, signal: "q" });
             }
-            if !finite(&p.qdot) {
+            if !finite(&lp.p.qdot) {
                 return Err(SimError::Diverged { t, signal: "q'" });
             }
-            let step_needs = if continuous {
-                Needs {
-                    inertia: true,
-                    ..Needs::default()
-                }
-            } else {
-                needs
-            };
-            self.model_terms(&mut p, t, sensor.as_deref_mut(), step_needs);
-            if let (true, Some(sat)) = (continuous, controller.satrise_mut()) {
-                let sample = Sample {
-                    q: &p.q_meas,
-                    q_dot: &p.qdot_meas,
-                    qd: &p.reference.q,
-                    qd_dot: &p.reference.qd,
-                    m: &p.m,
-                    m_dot: &p.m_dot,
-                };
-                p.state.w.copy_from(&x.rows(2 * n, n));
-                p.state.s.copy_from(&x.rows(3 * n, n));
-                sat.set_state(&p.state)
-                    .map_err(|source| SimError::Controller { t, source })?;
-                let sig = sat
-                    .derivative(&p.state, &sample, &mut p.deriv)
-                    .map_err(|source| SimError::Controller { t, source })?;
-                p.commanded.copy_from(&sig.u);
-                p.tau.copy_from(&sig.u);
-            } else {
-                let input = ControlInput {
-                    q: &p.q_meas,
-                    q_dot: &p.qdot_meas,
-                    qd: &p.reference.q,
-                    qd_dot: &p.reference.qd,
-                    qd_ddot: &p.reference.qdd,
-                    m: &p.m,
-                    m_dot: &p.m_dot,
-                    bias: &p.bias,
-                    gravity: &p.gravity,
-                    feedforward: &p.feedforward,
-                };
-                controller
-                    .update(&input, dt, &mut cmd, &mut out)
-                    .map_err(|source| SimError::Controller { t, source })?;
-                if delay {
-                    p.commanded.copy_from(&held_cmd);
-                    p.tau.copy_from(&held);
-                    held_cmd.copy_from(&cmd);
-                    held.copy_from(&out);
-                } else {
-                    p.commanded.copy_from(&cmd);
-                    p.tau.copy_from(&out);
-                }
+            self.control_sample(controller, sensor.as_deref_mut(), lp, setup, t)?;
+            let k1_ready = shared_k1 && (k < samples || monitor.is_some());
+            if k1_ready {
+                lp.stage.tau.copy_from(&lp.p.tau);
+                self.rhs(
+                    controller,
+                    &mut lp.stage,
+                    false,
+                    setup.limit,
+                    t,
+                    &lp.x,
+                    &mut lp.rk.k1,
+                )?;
             }
-            clamp_torque(&mut p.tau, limit);
-            let (e2, state) = match controller.satrise() {
-                Some(c) => (&c.signals().e2, c.state()),
-                None => (&zero, &zero_state),
+            let mon_row = match monitor.as_deref_mut() {
+                Some(mon) => {
+                    let qddot = if k1_ready {
+                        &lp.stage.qddot
+                    } else {
+                        self.acceleration(&mut lp.p, t)?;
+                        &lp.p.qddot
+                    };
+                    let state = controller.satrise().map_or(&zero_state, |c| c.state());
+                    let truth = Truth {
+                        plant: self.plant,
+                        trajectory: self.trajectory,
+                        disturbance: self.disturbance,
+                    };
+                    Some(mon.observe(&truth, t, &lp.p.q, &lp.p.qdot, qddot, state))
+                }
+                None => None,
             };
-            if let Some(mon) = monitor.as_mut() {
-                self.acceleration(&mut p, t)?;
-                let truth = Truth {
-                    plant: self.plant,
-                    trajectory: self.trajectory,
-                    disturbance: self.disturbance,
-                };
-                mon.observe(&truth, t, &p.q, &p.qdot, &p.qddot, state);
-            }
+            let p = &mut lp.p;
             p.e1.copy_from(&p.reference.q);
             p.e1 -= &p.q;
             metrics.observe(t, &p.e1, &p.commanded, &p.tau);
-            if k % options.decimation == 0 {
-                log.push(LogRow {
+            if k % decimation == 0 {
+                let (e2, state) = match controller.satrise() {
+                    Some(c) => (&c.signals().e2, c.state()),
+                    None => (&zero, &zero_state),
+                };
+                let row = LogRow {
                     t,
                     q: &p.q,
                     qdot: &p.qdot,
@@ -568,49 +1046,29 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
                     u: &p.tau,
                     u_commanded: &p.commanded,
                     state,
-                });
+                };
+                sink.sample(&row, mon_row.as_ref())
+                    .map_err(|e| output_error(&e))?;
             }
             if k == samples {
                 break;
             }
             if k % progress_every == 0 {
                 #[allow(clippy::cast_precision_loss)]
-                progress(k as f64 / samples as f64);
+                (control.progress)(k as f64 / samples as f64);
             }
-            stage.tau.copy_from(&p.tau);
-            for j in 0..substeps {
-                #[allow(clippy::cast_precision_loss)]
-                let tj = t + j as f64 * h;
-                if let Some(engine) = external.as_deref_mut() {
-                    self.disturbance.value(tj, &mut stage.dist, &mut stage.net);
-                    stage.net.zip_apply(&stage.tau, |n, tau| *n = tau - *n);
-                    engine.step(&stage.net, h).map_err(|_| SimError::Diverged {
-                        t: tj,
-                        signal: "external plant state",
-                    })?;
-                    continue;
-                }
-                rk4.step(
-                    |ts, xs, dx| self.rhs(controller, &mut stage, continuous, limit, ts, xs, dx),
-                    tj,
-                    h,
-                    &mut x,
-                )?;
-            }
-            if let Some(engine) = external.as_deref() {
-                engine.state(&mut stage.q, &mut stage.qdot);
-                x.rows_mut(0, n).copy_from(&stage.q);
-                x.rows_mut(n, n).copy_from(&stage.qdot);
-            }
-            if continuous {
-                x.rows_mut(2 * n, 2 * n).apply(|v| *v = v.clamp(-1.0, 1.0));
-            }
+            #[allow(clippy::cast_precision_loss)]
+            let t_next = (k + 1) as f64 * setup.plan.dt;
+            self.advance(
+                external.as_deref_mut(),
+                controller,
+                lp,
+                setup,
+                t,
+                t_next,
+                k1_ready,
+            )?;
         }
-        progress(1.0);
-        Ok(SimResult {
-            log,
-            metrics: metrics.finish(),
-            monitor: monitor.map(LyapunovMonitor::finish),
-        })
+        Ok(())
     }
 }
