@@ -9,10 +9,9 @@ use std::path::{Path, PathBuf};
 
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
-use satrise_sim::log::SIGNALS;
 use satrise_sim::plant::Plant as _;
 use satrise_sim::scenario::{Built, DEFAULT_SCENARIO, Scenario};
-use satrise_sim::simulate::ControlMode;
+use satrise_sim::simulate::{Budget, ControlMode, Storage};
 use toml::{Table, Value};
 
 use crate::convert;
@@ -251,7 +250,6 @@ impl Source {
             .scenario(py)?
             .build(&self.base)
             .map_err(|e| errors::scenario(py, &e))?;
-        check_size(py, &built)?;
         Ok(built)
     }
 
@@ -264,52 +262,30 @@ impl Source {
         let builds = satrise_sim::compare::build_all(&self.scenario(py)?, &self.base)
             .map_err(|e| errors::scenario(py, &e))?;
         for b in &builds {
-            check_size(py, b)?;
+            check_budget(py, b, Storage::Memory)?;
         }
         Ok(builds)
     }
 }
 
-/// Most samples one run may have (about 28 hours at 1 kHz).
-pub const MAX_SAMPLES: f64 = 1e8;
-
-/// Most bytes the log of one run may take.
-pub const MAX_LOG_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
-
-/// Refuses runs whose sample count or log would not fit in memory (an allocation failure
-/// aborts the process, so it must not be attempted).
-fn check_size(py: Python<'_>, built: &Built) -> PyResult<()> {
+/// Refuses a run over its [`Budget`] for logs kept in `storage` (an allocation failure aborts
+/// the process, so it must not be attempted): the same rule as the CLI's. The work half is
+/// checked when the scenario is built.
+///
+/// # Errors
+/// `ScenarioError` naming the keys and the budget.
+pub fn check_budget(py: Python<'_>, built: &Built, storage: Storage) -> PyResult<()> {
     let o = &built.options;
     let dt = match o.mode {
         ControlMode::Sampled { period, .. } => period,
         ControlMode::Continuous { step } => step,
     };
-    let samples = o.duration / dt;
     if !(dt.is_finite() && dt > 0.0 && o.duration.is_finite() && o.duration > 0.0) {
         // The simulator reports these itself.
         return Ok(());
     }
-    if samples > MAX_SAMPLES {
-        return Err(scenario_err(
-            py,
-            format!(
-                "invalid scenario: simulation.duration / simulation.period = {samples:.3e} samples, more than the limit of {MAX_SAMPLES:.0e}"
-            ),
-        ));
-    }
-    #[allow(clippy::cast_precision_loss)]
-    let bytes = (samples / o.decimation.max(1) as f64 + 1.0)
-        * built.plant.dof() as f64
-        * (SIGNALS.len() as f64 + 1.0)
-        * 8.0;
-    if bytes > MAX_LOG_BYTES {
-        return Err(scenario_err(
-            py,
-            format!(
-                "invalid scenario: the log would take {:.1} GiB (limit 4 GiB); raise simulation.decimation or shorten the run",
-                bytes / 1024.0 / 1024.0 / 1024.0
-            ),
-        ));
-    }
-    Ok(())
+    Budget::default()
+        .plan(o, built.plant.dof(), storage)
+        .map(|_| ())
+        .map_err(|e| errors::sim(py, &e))
 }

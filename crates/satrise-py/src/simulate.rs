@@ -278,6 +278,7 @@ pub fn simulate(
     let mut src = scenario::source(py, scenario)?;
     src.apply(py, overrides)?;
     let mut built = src.build(py)?;
+    scenario::check_budget(py, &built, Storage::Memory)?;
     let duration = built.options.duration;
     let total = samples_of(&built);
     let result = run_interruptible(py, &progress, total, |shared| {
@@ -423,6 +424,11 @@ pub fn sweep<'py>(
             })
         })
         .collect::<PyResult<Vec<Built>>>()?;
+    if logs {
+        for b in &built {
+            scenario::check_budget(py, b, Storage::Memory)?;
+        }
+    }
     let total = built.len();
     let progress = Progress::from_arg(progress, "sweep")?;
     let results: Vec<Result<SweepRun, ScenarioError>> =

@@ -86,8 +86,8 @@ CASES: list[tuple[str, Callable[[], Any], type[BaseException], str]] = [
     ("scenario object value", lambda: satrise.simulate(**{"controller.beta": object()}), satrise.ScenarioError, "controller.beta: a object cannot be stored in a scenario"),
     ("override through a number", lambda: satrise.simulate(**{"controller.beta.x": 1.0}), satrise.ScenarioError, "cannot override controller.beta.x: controller.beta is not a table"),
     ("scenario urdf missing", lambda: satrise.simulate({"plant": {"kind": "urdf", "path": "/nonexistent.urdf"}, "controller": {"alpha1": 1.0, "alpha2": 1.0, "alpha3": 1.0, "gamma1": 1.0, "gamma2": 1.0, "beta": 1.0}, "trajectory": {"joints": []}, "simulation": {"duration": 1.0, "period": 0.01}}), satrise.UrdfError, "invalid scenario: plant: URDF file not found: /nonexistent.urdf"),
-    ("run too long", lambda: satrise.simulate(**{"simulation.duration": 1e12}), satrise.ScenarioError, "invalid scenario: simulation.duration / simulation.period = 1.000e15 samples, more than the limit of 1e8"),
-    ("period tiny", lambda: satrise.simulate(**{"simulation.period": 1e-300}), satrise.ScenarioError, "samples, more than the limit of 1e8"),
+    ("run too long", lambda: satrise.simulate(**{"simulation.duration": 1e12}), satrise.ScenarioError, "simulation.duration, simulation.period, simulation.substeps: the run needs 2.000e15 joint-steps, over the budget of 1.000e10 joint-steps"),
+    ("period tiny", lambda: satrise.simulate(**{"simulation.period": 1e-300}), satrise.ScenarioError, "joint-steps, over the budget of 1.000e10 joint-steps"),
     ("sweep scenarios not a list", lambda: satrise.sweep("x.toml"), satrise.InputError, "scenarios must be a list, got str"),
     ("sweep grid not a list", lambda: satrise.sweep(grid={"controller.beta": 1.0}), satrise.InputError, "must be a list of values, got float"),
 ]

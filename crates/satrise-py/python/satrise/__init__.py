@@ -97,7 +97,7 @@ def sweep(
     *,
     base: _Scenario = None,
     grid: Optional[Mapping[str, Sequence[Any]]] = None,
-    progress: bool = False,
+    progress: Any = None,
     client: Any = None,
     chunk_size: Optional[int] = None,
     return_logs: bool = False,
@@ -134,22 +134,28 @@ def sweep(
     ``as_frame=False`` always the dict. A frame is a pandas DataFrame when pandas is
     importable, else a NumPy structured array, with the same columns in the same order.
 
-    With ``return_logs=True`` the result is ``(table, logs)``: ``logs[i]`` is a dict of
-    NumPy arrays (``t`` and every signal, as :attr:`SimResult.signals`) of run ``i``, or None
-    if it failed. Each log is recomputed by :func:`simulate` (the sweep keeps no logs), so
-    this about doubles the cost and the logs travel back from the workers: keep it for
-    small sweeps.
+    Without ``return_logs`` a sweep keeps only the table (each run's metrics and monitor
+    verdicts, never its log), so its memory does not grow with the runs' duration. With
+    ``return_logs=True`` the result is ``(table, logs)``: ``logs[i]`` is a dict of NumPy
+    arrays (``t`` and every signal, as :attr:`SimResult.signals`) of run ``i``, or None if it
+    failed. Locally the runs keep their logs as they go; with a client each log is recomputed
+    by :func:`simulate` on the client, which about doubles the cost: keep it for small
+    sweeps.
 
-    ``progress`` prints ``sweep: done/total runs`` to stderr (per run locally, per chunk
-    with a client).
+    ``progress``: None, True (``sweep: done/total`` on stderr), a callable
+    ``progress(done, total)`` or a tqdm bar (``update(n)``; its ``total`` is set when None),
+    per run locally, per chunk with a client. Ctrl-C stops a local sweep within a fraction
+    of a second with ``KeyboardInterrupt``.
     """
     from satrise import distributed
 
     if client is None:
         if chunk_size is not None:
             raise InputError("chunk_size needs a client (a dask.distributed.Client)")
-        table = dict(_native_sweep(scenarios, base=base, grid=grid, progress=progress))
-        logs = distributed.local_logs(scenarios, base, grid, table) if return_logs else None
+        table = dict(
+            _native_sweep(scenarios, base=base, grid=grid, progress=progress, logs=return_logs)
+        )
+        logs = distributed.logs_of_results(table.pop("result")) if return_logs else None
         out: Any = distributed.to_frame(table) if as_frame else table
     else:
         table, logs = distributed.sweep_on_client(

@@ -1,7 +1,7 @@
 """Type stubs of the native module satrise._satrise (checked by mypy.stubtest in the tests)."""
 
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any, Optional, Union, final
 
 import numpy as np
@@ -331,13 +331,22 @@ class Comparison:
     def table(self) -> str: ...
     def write_svg(self, path: Union[str, os.PathLike[str]]) -> None: ...
 
-def compare(scenario: _Scenario = None, **overrides: Any) -> Comparison: ...
-def simulate(scenario: _Scenario = None, **overrides: Any) -> SimResult: ...
+# progress: None, True (a line on stderr), a callable progress(done, total), or a tqdm-like
+# object with update(n) (its total is set when None).
+_Progress = Union[bool, None, Callable[[int, int], Any], Any]
+
+def compare(
+    scenario: _Scenario = None, *, progress: _Progress = None, **overrides: Any
+) -> Comparison: ...
+def simulate(
+    scenario: _Scenario = None, *, progress: _Progress = None, **overrides: Any
+) -> SimResult: ...
 def sweep(
     scenarios: Optional[Sequence[_Scenario]] = None,
     *,
     base: _Scenario = None,
     grid: Optional[Mapping[str, Sequence[Any]]] = None,
-    progress: bool = False,
+    progress: _Progress = None,
+    logs: bool = False,
 ) -> dict[str, npt.NDArray[Any]]: ...
 def cli_main(args: Sequence[str]) -> tuple[int, str, str]: ...

@@ -38,7 +38,7 @@ import os
 import re
 import sys
 import uuid
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any, Optional
@@ -294,14 +294,19 @@ def _run_pieces(scenarios: list[Optional[dict[str, Any]]], indices: list[int]) -
     return [table]
 
 
+def _log_dict(r: Any) -> dict[str, npt.NDArray[np.float64]]:
+    """A SimResult's log: ``t`` and every signal."""
+    out: dict[str, npt.NDArray[np.float64]] = {"t": r.t}
+    out.update(r.signals)
+    return out
+
+
 def _log_of(scenario: Optional[dict[str, Any]]) -> Log:
     try:
         r = simulate(scenario)
     except Exception:
         return None
-    out: dict[str, npt.NDArray[np.float64]] = {"t": r.t}
-    out.update(r.signals)
-    return out
+    return _log_dict(r)
 
 
 def _logs(scenarios: Sequence[Any], failed: set[int]) -> list[Log]:
@@ -501,23 +506,10 @@ def sweep_on_client(
     return table, logs
 
 
-def local_logs(
-    scenarios: Optional[Sequence[Any]], base: Any, grid: Optional[Mapping[str, Sequence[Any]]], table: Columns
-) -> list[Log]:
-    """The logs of a local sweep's runs (those without an error), in index order."""
-    if scenarios is not None:
-        runs: list[Any] = list(scenarios)
-    else:
-        plan = Plan(None, base=base, grid=grid)
-        runs = []
-        for ov in plan.overrides:
-            sc = copy.deepcopy(plan.base)
-            assert sc is not None
-            for key, value in ov.items():
-                set_dotted(sc, key, value)
-            runs.append(sc)
-    failed = {i for i, e in enumerate(table["error"]) if e is not None}
-    return _logs(runs, failed)
+def logs_of_results(results: Iterable[Any]) -> list[Log]:
+    """The logs of a local sweep run with ``logs=True``: its ``result`` column of
+    :class:`SimResult` (None for failed runs) as dicts of arrays, in index order."""
+    return [None if r is None else _log_dict(r) for r in results]
 
 
 __all__ = [
@@ -527,7 +519,7 @@ __all__ = [
     "assemble",
     "default_chunk_size",
     "default_scenario",
-    "local_logs",
+    "logs_of_results",
     "run_chunk",
     "scenario_dict",
     "set_dotted",
