@@ -6,6 +6,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::plant::Plant;
 use crate::plants::{NLinkArm, NLinkWorkspace, Pendulum, TwoLinkArm};
 use crate::robot::{Data, UrdfPlant};
+use crate::trajectory::TrajectorySample;
 
 /// Any of the shipped plants.
 #[derive(Debug, Clone)]
@@ -130,6 +131,16 @@ impl Plant for AnyPlant {
         out: &mut DVector<f64>,
     ) -> bool {
         dispatch!(self, ws, p, w => p.forward_dynamics(w, q, qdot, tau, out), false)
+    }
+
+    fn desired_dynamics_rates(
+        &self,
+        ws: &mut AnyWorkspace,
+        reference: &TrajectorySample,
+        sd_dot: &mut DVector<f64>,
+        sd_ddot: &mut DVector<f64>,
+    ) -> bool {
+        dispatch!(self, ws, p, w => p.desired_dynamics_rates(w, reference, sd_dot, sd_ddot), false)
     }
 
     fn energy(&self, ws: &mut AnyWorkspace, q: &DVector<f64>, qdot: &DVector<f64>) -> f64 {

@@ -45,7 +45,9 @@ impl<W> NdEvaluator<W> {
         }
     }
 
-    /// Evaluates `Nd(t)` and `Nd'(t)` into [`NdEvaluator::nd`] and [`NdEvaluator::nd_dot`].
+    /// Evaluates `Nd(t)` and `Nd'(t)` into [`NdEvaluator::nd`] and [`NdEvaluator::nd_dot`]:
+    /// `Sd'`, `Sd''` in closed form where the plant has one
+    /// ([`Plant::desired_dynamics_rates`]), else by central differences of step [`ND_STEP`].
     pub fn eval<P: Plant<Workspace = W>>(
         &mut self,
         plant: &P,
@@ -53,9 +55,41 @@ impl<W> NdEvaluator<W> {
         disturbance: &dyn Disturbance,
         t: f64,
     ) {
+        trajectory.eval(t, &mut self.reference);
+        let [sd_dot, sd_ddot, _] = &mut self.sd;
+        if !plant.desired_dynamics_rates(&mut self.ws, &self.reference, sd_dot, sd_ddot) {
+            self.differentiate(plant, trajectory, t);
+        }
+        disturbance.eval(t, &mut self.dist);
+        let [sd_dot, sd_ddot, _] = &self.sd;
+        for ((((nd, ndd), a), b), (d1, d2)) in self
+            .nd
+            .iter_mut()
+            .zip(self.nd_dot.iter_mut())
+            .zip(sd_dot.iter())
+            .zip(sd_ddot.iter())
+            .zip(self.dist.dd.iter().zip(self.dist.ddd.iter()))
+        {
+            *nd = a + d1;
+            *ndd = b + d2;
+        }
+    }
+
+    /// `Sd'` and `Sd''` at `t` by central differences into `sd[0]`, `sd[1]`; leaves
+    /// `reference` at `t`.
+    fn differentiate<P: Plant<Workspace = W>>(
+        &mut self,
+        plant: &P,
+        trajectory: &dyn Trajectory,
+        t: f64,
+    ) {
         // t - h, t + h, then t last, so that `reference()` is the sample at t.
-        let [minus, mid, plus] = &mut self.sd;
-        for (sd, dt) in [(minus, -ND_STEP), (plus, ND_STEP), (mid, 0.0)] {
+        let [minus, plus, mid] = &mut self.sd;
+        for (sd, dt) in [
+            (&mut *minus, -ND_STEP),
+            (&mut *plus, ND_STEP),
+            (&mut *mid, 0.0),
+        ] {
             trajectory.eval(t + dt, &mut self.reference);
             plant.inverse_dynamics(
                 &mut self.ws,
@@ -65,20 +99,12 @@ impl<W> NdEvaluator<W> {
                 sd,
             );
         }
-        disturbance.eval(t, &mut self.dist);
-        let [minus, mid, plus] = &self.sd;
         let h = ND_STEP;
-        for (((((nd, ndd), a), b), c), (d1, d2)) in self
-            .nd
-            .iter_mut()
-            .zip(self.nd_dot.iter_mut())
-            .zip(minus.iter())
-            .zip(mid.iter())
-            .zip(plus.iter())
-            .zip(self.dist.dd.iter().zip(self.dist.ddd.iter()))
-        {
-            *nd = (c - a) / (2.0 * h) + d1;
-            *ndd = (c - 2.0 * b + a) / (h * h) + d2;
+        // Into sd[0] (Sd') and sd[1] (Sd''), in place: each entry reads only its own index.
+        for ((a, c), b) in minus.iter_mut().zip(plus.iter_mut()).zip(mid.iter()) {
+            let (lo, hi) = (*a, *c);
+            *a = (hi - lo) / (2.0 * h);
+            *c = (hi - 2.0 * b + lo) / (h * h);
         }
     }
 

@@ -112,16 +112,17 @@ impl Log {
     /// Appends one sample.
     pub fn push(&mut self, row: &LogRow<'_>) {
         self.t.push(row.t);
-        self.q.extend(row.q.iter());
-        self.qdot.extend(row.qdot.iter());
-        self.qd.extend(row.qd.iter());
-        self.qd_dot.extend(row.qd_dot.iter());
-        self.e1.extend(row.e1.iter());
-        self.e2.extend(row.e2.iter());
-        self.u.extend(row.u.iter());
-        self.u_commanded.extend(row.u_commanded.iter());
-        self.w.extend(row.state.w.iter());
-        self.s.extend(row.state.s.iter());
+        let [q, qdot, qd, qd_dot, e1, e2, u, u_commanded, w, s] = row.signals();
+        self.q.extend_from_slice(q);
+        self.qdot.extend_from_slice(qdot);
+        self.qd.extend_from_slice(qd);
+        self.qd_dot.extend_from_slice(qd_dot);
+        self.e1.extend_from_slice(e1);
+        self.e2.extend_from_slice(e2);
+        self.u.extend_from_slice(u);
+        self.u_commanded.extend_from_slice(u_commanded);
+        self.w.extend_from_slice(w);
+        self.s.extend_from_slice(s);
     }
 
     /// Number of samples.

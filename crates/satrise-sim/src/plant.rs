@@ -9,6 +9,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::trajectory::TrajectorySample;
+
 /// A rigid-body plant in generalized coordinates, in SI units (rad, rad/s, N m).
 pub trait Plant: Send + Sync {
     /// Scratch space the plant's algorithms write into. Built once by [`Plant::workspace`].
@@ -68,6 +70,22 @@ pub trait Plant: Send + Sync {
         tau: &DVector<f64>,
         out: &mut DVector<f64>,
     ) -> bool;
+
+    /// `Sd'(t)` and `Sd''(t)` in closed form, where `Sd = M(qd) qd'' + Vm(qd, qd') qd' + G(qd)
+    /// + F(qd')` is the inverse dynamics along the desired trajectory (the `Sd` of the
+    /// paper's `Nd = Sd' + d'`), from `reference` (`qd` and its first four derivatives), into
+    /// `sd_dot` and `sd_ddot` (N m/s, N m/s^2). Returns `false` when the plant has no closed
+    /// form; callers then differentiate `Sd` numerically. The default returns `false`.
+    fn desired_dynamics_rates(
+        &self,
+        ws: &mut Self::Workspace,
+        reference: &TrajectorySample,
+        sd_dot: &mut DVector<f64>,
+        sd_ddot: &mut DVector<f64>,
+    ) -> bool {
+        let _ = (ws, reference, sd_dot, sd_ddot);
+        false
+    }
 
     /// Total mechanical energy (kinetic plus potential), for conservation checks.
     fn energy(&self, ws: &mut Self::Workspace, q: &DVector<f64>, qdot: &DVector<f64>) -> f64;

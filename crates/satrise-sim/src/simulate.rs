@@ -307,8 +307,8 @@ struct Point<Wp, Wm> {
     qddot: DVector<f64>,
     dist: DisturbanceSample,
     /// `d(d_t)`: the disturbance is a function of time only, so RK4 stages 2 and 3 (both at
-    /// `t + h/2`) and a step's last stage and the next step's first (both at `t_{k+1}`)
-    /// evaluate it once.
+    /// `t + h/2`), and a step's last stage and the next step's first where their times are
+    /// equal, evaluate it once.
     d: DVector<f64>,
     d_t: f64,
     reference: TrajectorySample,
@@ -617,15 +617,14 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
     }
 
     /// One classical RK4 step of size `h` from `(t0, x)`, with `k1 = f(t0, x)` already in
-    /// `lp.rk.k1`: stages at `t0 + h/2` (twice) and at `t1`, the next step's start time
-    /// exactly (so its `d(t)` is shared with the next step's first stage).
+    /// `lp.rk.k1`: stages at `t0 + h/2` (twice, sharing one `d(t)`) and `t0 + h` (the same
+    /// arithmetic as [`crate::integrator::Rk4`], so results are bit-identical to it).
     fn rk4_from_k1(
         &self,
         controller: &mut AnyController,
         lp: &mut LoopState<P::Workspace, Mo::Workspace>,
         setup: &RunSetup<'_>,
         t0: f64,
-        t1: f64,
     ) -> Result<(), SimError> {
         let (h, c, lim) = (setup.h, setup.continuous, setup.limit);
         let half = 0.5 * h;
@@ -654,7 +653,15 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
         )?;
         rk.xs.copy_from(&lp.x);
         rk.xs.axpy(h, &rk.k3, 1.0);
-        self.rhs(controller, &mut lp.stage, c, lim, t1, &rk.xs, &mut rk.k4)?;
+        self.rhs(
+            controller,
+            &mut lp.stage,
+            c,
+            lim,
+            t0 + h,
+            &rk.xs,
+            &mut rk.k4,
+        )?;
         // x += h/6 (k1 + 2 k2 + 2 k3 + k4), accumulated in k1.
         rk.k1.axpy(2.0, &rk.k2, 1.0);
         rk.k1.axpy(2.0, &rk.k3, 1.0);
@@ -737,9 +744,8 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
     }
 
     /// Advances the plant (and, continuous, the controller state) from sample `t = t_k` to
-    /// `t_next = t_{k+1}` in `substeps` RK4 steps, or through the external engine. With
-    /// `k1_ready`, the first step's `k1` is already in `lp.rk.k1`.
-    #[allow(clippy::too_many_arguments)]
+    /// the next in `substeps` RK4 steps, or through the external engine. With `k1_ready`,
+    /// the first step's `k1` is already in `lp.rk.k1`.
     fn advance<'e>(
         &self,
         external: Option<&mut (dyn ExternalPlant + 'e)>,
@@ -747,7 +753,6 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
         lp: &mut LoopState<P::Workspace, Mo::Workspace>,
         setup: &RunSetup<'_>,
         t: f64,
-        t_next: f64,
         mut k1_ready: bool,
     ) -> Result<(), SimError> {
         let n = lp.p.q.len();
@@ -773,18 +778,12 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
         for j in 0..setup.plan.substeps {
             #[allow(clippy::cast_precision_loss)]
             let tj = t + j as f64 * h;
-            #[allow(clippy::cast_precision_loss)]
-            let tj1 = if j + 1 == setup.plan.substeps {
-                t_next
-            } else {
-                t + (j + 1) as f64 * h
-            };
             if !k1_ready {
                 let (c, lim) = (setup.continuous, setup.limit);
                 self.rhs(controller, &mut lp.stage, c, lim, tj, &lp.x, &mut lp.rk.k1)?;
             }
             k1_ready = false;
-            self.rk4_from_k1(controller, lp, setup, tj, tj1)?;
+            self.rk4_from_k1(controller, lp, setup, tj)?;
         }
         if setup.continuous {
             lp.x.rows_mut(2 * n, 2 * n)
@@ -1057,17 +1056,7 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
                 #[allow(clippy::cast_precision_loss)]
                 (control.progress)(k as f64 / samples as f64);
             }
-            #[allow(clippy::cast_precision_loss)]
-            let t_next = (k + 1) as f64 * setup.plan.dt;
-            self.advance(
-                external.as_deref_mut(),
-                controller,
-                lp,
-                setup,
-                t,
-                t_next,
-                k1_ready,
-            )?;
+            self.advance(external.as_deref_mut(), controller, lp, setup, t, k1_ready)?;
         }
         Ok(())
     }

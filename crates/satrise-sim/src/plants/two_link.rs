@@ -4,6 +4,7 @@ use nalgebra::{DMatrix, DVector, Matrix2, Vector2};
 
 use super::friction::{DEFAULT_FRICTION_SHARPNESS, smooth_friction};
 use crate::plant::Plant;
+use crate::trajectory::TrajectorySample;
 
 /// Planar two-link direct-drive arm (2 DoF, horizontal plane, no gravity).
 ///
@@ -87,7 +88,11 @@ impl TwoLinkArm {
     /// `M(q)` as a fixed-size matrix; only `q2` (rad) matters.
     #[inline]
     pub fn mass_matrix2(&self, q2: f64) -> Matrix2<f64> {
-        let c2 = q2.cos();
+        self.mass_matrix_of_cos(q2.cos())
+    }
+
+    #[inline]
+    fn mass_matrix_of_cos(&self, c2: f64) -> Matrix2<f64> {
         let m12 = self.p2 + self.p3 * c2;
         Matrix2::new(self.p1 + 2.0 * self.p3 * c2, m12, m12, self.p2)
     }
@@ -102,7 +107,12 @@ impl TwoLinkArm {
     /// `Vm(q, q')` as a fixed-size matrix, `q'` in rad/s.
     #[inline]
     pub fn coriolis_matrix2(&self, q2: f64, q1dot: f64, q2dot: f64) -> Matrix2<f64> {
-        let ps = self.p3 * q2.sin();
+        self.coriolis_matrix_of_sin(q2.sin(), q1dot, q2dot)
+    }
+
+    #[inline]
+    fn coriolis_matrix_of_sin(&self, s2: f64, q1dot: f64, q2dot: f64) -> Matrix2<f64> {
+        let ps = self.p3 * s2;
         Matrix2::new(-ps * q2dot, -ps * (q1dot + q2dot), ps * q1dot, 0.0)
     }
 
@@ -117,8 +127,14 @@ impl TwoLinkArm {
     /// The bias torque `Vm(q, q') q' + F(q')` as a fixed-size vector.
     fn bias2(&self, q: &DVector<f64>, qdot: &DVector<f64>) -> Vector2<f64> {
         let (_, q2) = pair(q);
+        self.bias_of_sin(q2.sin(), qdot)
+    }
+
+    /// `Vm(q, q') q' + F(q')` from `sin q2`.
+    #[inline]
+    fn bias_of_sin(&self, s2: f64, qdot: &DVector<f64>) -> Vector2<f64> {
         let (q1d, q2d) = pair(qdot);
-        let v = self.coriolis_matrix2(q2, q1d, q2d) * Vector2::new(q1d, q2d);
+        let v = self.coriolis_matrix_of_sin(s2, q1d, q2d) * Vector2::new(q1d, q2d);
         let k = self.friction_sharpness;
         Vector2::new(
             v.x + smooth_friction(self.fd[0], self.fs[0], k, q1d),
@@ -204,9 +220,11 @@ impl Plant for TwoLinkArm {
         out: &mut DVector<f64>,
     ) -> bool {
         let (_, q2) = pair(q);
-        let m = self.mass_matrix2(q2);
+        // One sin_cos of q2 for M and the Coriolis terms (the same values as sin and cos).
+        let (s2, c2) = q2.sin_cos();
+        let m = self.mass_matrix_of_cos(c2);
         let (t1, t2) = pair(tau);
-        let b = Vector2::new(t1, t2) - self.bias2(q, qdot);
+        let b = Vector2::new(t1, t2) - self.bias_of_sin(s2, qdot);
         // Closed-form 2 x 2 SPD solve; `!(x > 0)` also rejects NaN.
         let det = m.m11 * m.m22 - m.m12 * m.m21;
         if !(m.m11 > 0.0 && det > 0.0 && det.is_finite()) {
@@ -218,6 +236,64 @@ impl Plant for TwoLinkArm {
         );
         out.copy_from(&x);
         x.x.is_finite() && x.y.is_finite()
+    }
+
+    #[allow(clippy::similar_names)]
+    fn desired_dynamics_rates(
+        &self,
+        (): &mut (),
+        r: &TrajectorySample,
+        sd_dot: &mut DVector<f64>,
+        sd_ddot: &mut DVector<f64>,
+    ) -> bool {
+        let (_, q2) = pair(&r.q);
+        let (v1, v2) = pair(&r.qd);
+        let (a1, a2) = pair(&r.qdd);
+        let (j1, j2) = pair(&r.q3);
+        let (s1, s2) = pair(&r.q4);
+        let (p1, p2) = (self.p1, self.p2);
+        // g = p3 cos q2 and h = p3 sin q2 (M and Vm are linear in them), with their time
+        // derivatives along q2(t).
+        let (sn, cs) = q2.sin_cos();
+        let (h, g) = (self.p3 * sn, self.p3 * cs);
+        let (h1, g1) = (g * v2, -h * v2);
+        let (h2, g2) = (-h * v2 * v2 + g * a2, -g * v2 * v2 - h * a2);
+        // Sd1 = p1 a1 + p2 a2 + g A - h B + F1(v1), A = 2 a1 + a2, B = 2 v1 v2 + v2^2;
+        // Sd2 = p2 (a1 + a2) + g a1 + h D + F2(v2), D = v1^2.
+        let (a, a_1, a_2) = (2.0 * a1 + a2, 2.0 * j1 + j2, 2.0 * s1 + s2);
+        let b = 2.0 * v1 * v2 + v2 * v2;
+        let b_1 = 2.0 * (a1 * v2 + v1 * a2 + v2 * a2);
+        let b_2 = 2.0 * (j1 * v2 + 2.0 * a1 * a2 + v1 * j2 + a2 * a2 + v2 * j2);
+        let (d, d_1, d_2) = (v1 * v1, 2.0 * v1 * a1, 2.0 * (a1 * a1 + v1 * j1));
+        let k = self.friction_sharpness;
+        // F(v) = fd v + fs tanh(k v): F' = fd + fs k sech^2, F'' = -2 fs k^2 tanh sech^2.
+        let friction_rates = |fd: f64, fs: f64, v: f64| {
+            let th = (k * v).tanh();
+            let sech2 = 1.0 - th * th;
+            (fd + fs * k * sech2, -2.0 * fs * k * k * th * sech2)
+        };
+        let (f1d, f1dd) = friction_rates(self.fd[0], self.fs[0], v1);
+        let (f2d, f2dd) = friction_rates(self.fd[1], self.fs[1], v2);
+        let d1 = p1 * j1 + p2 * j2 + g1 * a + g * a_1 - h1 * b - h * b_1 + f1d * a1;
+        let dd1 = p1 * s1 + p2 * s2 + g2 * a + 2.0 * g1 * a_1 + g * a_2
+            - h2 * b
+            - 2.0 * h1 * b_1
+            - h * b_2
+            + f1dd * a1 * a1
+            + f1d * j1;
+        let d2 = p2 * (j1 + j2) + g1 * a1 + g * j1 + h1 * d + h * d_1 + f2d * a2;
+        let dd2 = p2 * (s1 + s2)
+            + g2 * a1
+            + 2.0 * g1 * j1
+            + g * s1
+            + h2 * d
+            + 2.0 * h1 * d_1
+            + h * d_2
+            + f2dd * a2 * a2
+            + f2d * j2;
+        sd_dot.copy_from_slice(&[d1, d2]);
+        sd_ddot.copy_from_slice(&[dd1, dd2]);
+        true
     }
 
     fn energy(&self, (): &mut (), q: &DVector<f64>, qdot: &DVector<f64>) -> f64 {
