@@ -55,7 +55,23 @@ impl<W> NdEvaluator<W> {
         disturbance: &dyn Disturbance,
         t: f64,
     ) {
-        trajectory.eval(t, &mut self.reference);
+        self.eval_with(plant, trajectory, disturbance, t, None);
+    }
+
+    /// [`NdEvaluator::eval`] with the trajectory's sample at `t` given when the caller has
+    /// it already (`reference`, which must be `trajectory` at `t`).
+    pub fn eval_with<P: Plant<Workspace = W>>(
+        &mut self,
+        plant: &P,
+        trajectory: &dyn Trajectory,
+        disturbance: &dyn Disturbance,
+        t: f64,
+        reference: Option<&TrajectorySample>,
+    ) {
+        match reference {
+            Some(r) => self.reference.copy_from(r),
+            None => trajectory.eval(t, &mut self.reference),
+        }
         let [sd_dot, sd_ddot, _] = &mut self.sd;
         if !plant.desired_dynamics_rates(&mut self.ws, &self.reference, sd_dot, sd_ddot) {
             self.differentiate(plant, trajectory, t);

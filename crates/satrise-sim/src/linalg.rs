@@ -106,6 +106,13 @@ pub fn symmetric_eigen_range(a: &DMatrix<f64>, scratch: &mut DMatrix<f64>) -> Op
         }
     }
     let m = scratch;
+    if n == 2 {
+        // Closed form: (a + d)/2 -+ hypot((a - d)/2, b), one sweep of the loop below.
+        let (a, b, d) = (m[(0, 0)], m[(1, 0)], m[(1, 1)]);
+        let mid = 0.5 * (a + d);
+        let r = (0.5 * (a - d)).hypot(b);
+        return Some((mid - r, mid + r));
+    }
     let norm = m.iter().map(|x| x * x).sum::<f64>().sqrt();
     let tol = 1e-15 * norm;
     for _ in 0..50 {

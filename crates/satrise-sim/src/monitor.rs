@@ -28,7 +28,7 @@ use crate::disturbance::Disturbance;
 use crate::linalg::symmetric_eigen_range;
 use crate::lyapunov::origin_rate_of;
 use crate::plant::Plant;
-use crate::trajectory::Trajectory;
+use crate::trajectory::{Trajectory, TrajectorySample};
 
 /// The truth the monitor evaluates against.
 pub struct Truth<'a, P: Plant> {
@@ -38,6 +38,9 @@ pub struct Truth<'a, P: Plant> {
     pub trajectory: &'a dyn Trajectory,
     /// The disturbance.
     pub disturbance: &'a dyn Disturbance,
+    /// The trajectory's sample at the observed time, when the caller has it (saves
+    /// evaluating it again); `None` evaluates `trajectory`.
+    pub reference: Option<&'a TrajectorySample>,
 }
 
 /// What the monitor found.
@@ -241,8 +244,13 @@ impl<W> LyapunovMonitor<W> {
         qddot: &DVector<f64>,
         state: &State<f64, Dyn>,
     ) -> MonitorRow {
-        self.nd
-            .eval(truth.plant, truth.trajectory, truth.disturbance, t);
+        self.nd.eval_with(
+            truth.plant,
+            truth.trajectory,
+            truth.disturbance,
+            t,
+            truth.reference,
+        );
         let g = &self.gains;
         let (a1, a2, a3, g2, beta) = (g.alpha1(), g.alpha2(), g.alpha3(), g.gamma2(), g.beta());
         let r = self.nd.reference();

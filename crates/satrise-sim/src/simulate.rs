@@ -1020,6 +1020,7 @@ impl<P: Plant, Mo: Plant> Simulation<'_, P, Mo> {
                         plant: self.plant,
                         trajectory: self.trajectory,
                         disturbance: self.disturbance,
+                        reference: Some(&lp.p.reference),
                     };
                     Some(mon.observe(&truth, t, &lp.p.q, &lp.p.qdot, qddot, state))
                 }

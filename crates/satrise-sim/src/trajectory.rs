@@ -32,6 +32,15 @@ pub struct TrajectorySample {
 }
 
 impl TrajectorySample {
+    /// Copies `other` (of the same length) into `self`.
+    pub fn copy_from(&mut self, other: &Self) {
+        self.q.copy_from(&other.q);
+        self.qd.copy_from(&other.qd);
+        self.qdd.copy_from(&other.qdd);
+        self.q3.copy_from(&other.q3);
+        self.q4.copy_from(&other.q4);
+    }
+
     /// A zeroed sample for `n` joints (allocates; call once per run).
     pub fn new(n: usize) -> Self {
         Self {
