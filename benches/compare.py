@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """satrise against its peers, measured in one run on one machine; prints a Markdown table.
 
-    python benches/compare.py [--out FILE] [--criterion DIR] [--quick]
+    python benches/compare.py [--out FILE] [--criterion DIR] [--quick] [--only 1,2,5]
 
 Rows (ratio column = peer time / satrise time, so > 1 means satrise is faster):
 
@@ -14,10 +14,14 @@ Rows (ratio column = peer time / satrise time, so > 1 means satrise is faster):
    from Python, and core against core: Pinocchio C++ (`bash benches/pinocchio_timing.sh`)
    beside satrise's criterion medians (`cargo bench --bench dynamics`);
 4. the 7-DoF closed loop (10 s at 1 kHz) against MuJoCo driven from Python, with each
-   integrator's accuracy on a 2 s free swing (energy drift, error against a fine-step run).
+   integrator's accuracy on a 2 s free swing (energy drift, error against a fine-step run);
+5. the default scenario compiled in Python (benches/peers.py): a Numba `@njit` loop against
+   `satrise.simulate` (monitor off and on), and 1,000 runs over a grid of (beta, gamma2)
+   with Numba `prange` and JAX `jit(vmap(scan))` (float64, CPU) against `satrise.sweep`, each
+   checked first against satrise (logged u, and the sweep's metrics run by run).
 
-Installs nothing: a missing peer (pinocchio, example-robot-data, mujoco) skips its rows and
-says so. Criterion results are looked up under --criterion, $CARGO_TARGET_DIR/criterion and
+Installs nothing: a missing peer (pinocchio, example-robot-data, mujoco, numba, jax) skips its
+rows and says so. `--only` runs some sections (sections 3 and 4 build a cargo example). Criterion results are looked up under --criterion, $CARGO_TARGET_DIR/criterion and
 target/criterion. Each timing is the median of several timeit repeats.
 """
 
@@ -32,6 +36,7 @@ import os
 import pathlib
 import platform
 import re
+import resource
 import statistics
 import subprocess
 import sys
@@ -49,6 +54,8 @@ EXTRAS = {  # module: pip package
     "pinocchio": "pin",
     "example_robot_data": "example-robot-data",
     "mujoco": "mujoco",
+    "numba": "numba",
+    "jax": "jax",
 }
 
 
@@ -659,6 +666,116 @@ def bench_mujoco(urdf: str, tmp: pathlib.Path, quick):
 
 
 # ---------------------------------------------------------------------------------------------
+# 5. the default scenario compiled in Python: Numba and JAX (benches/peers.py)
+
+
+def bench_peers(quick):
+    import peers
+
+    load0 = os.getloadavg()[0]
+    sc = load_toml(SCENARIOS / "default.toml")
+    p = peers.pack(sc)
+    T = sc["simulation"]["duration"]
+    off, on = {"simulation.monitor": False}, {"simulation.monitor": True}
+    u_rs = np.asarray(satrise.simulate(None, **off).u)
+    rep = 3 if quick else 7
+    t_off, _ = wall(lambda: satrise.simulate(None, **off), rep)
+    t_on, _ = wall(lambda: satrise.simulate(None, **on), rep)
+    # the grid: gamma2 fastest, as satrise.sweep orders it
+    if quick:
+        betas, gamma2s = np.arange(10.0, 50.0, 4.0), np.arange(20.0, 70.0, 5.0)
+    else:
+        betas, gamma2s = np.arange(10.0, 50.0, 1.0), np.arange(20.0, 70.0, 2.0)
+    n_runs = len(betas) * len(gamma2s)
+    rows = peers.grid_params(p, betas, gamma2s)
+    grid = {"controller.beta": betas, "controller.gamma2": gamma2s}
+    what_grid = (f"{n_runs:,} runs of the default scenario (beta {betas[0]:g}..{betas[-1]:g} x "
+                 f"gamma2 {gamma2s[0]:g}..{gamma2s[-1]:g}, {len(betas)} x {len(gamma2s)})")
+    rep_sw = 1 if quick else 3
+    t_sw_off, table = wall(lambda: satrise.sweep(
+        base=None, grid={**grid, "simulation.monitor": [False]}), rep_sw)
+    t_sw_on, _ = wall(lambda: satrise.sweep(
+        base=None, grid={**grid, "simulation.monitor": [True]}), rep_sw)
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # KiB on Linux
+    failed = [e for e in table["error"] if e is not None]
+    if failed:
+        raise SystemExit(f"satrise.sweep: {len(failed)} runs failed, e.g. {failed[0]}")
+    metrics_rs = np.column_stack([table["max_u_0"], table["max_u_1"], table["rms_e1"]])
+    assert np.array_equal(table["controller.beta"], rows[:, peers.I_BETA])
+    assert np.array_equal(table["controller.gamma2"], rows[:, peers.I_GAMMA2])
+
+    NOTES.append(f"section 5: load average {load0:.2f} at its start, peak resident memory "
+                 f"{rss:,.0f} MiB after the `satrise.sweep` calls (before Numba and JAX load)")
+
+    def check(name, u_peer, metrics_peer):
+        du = float(np.max(np.abs(np.asarray(u_peer) - u_rs)))
+        dm = np.max(np.abs(np.asarray(metrics_peer) - metrics_rs), axis=0)
+        row(f"{name} check: max abs(u - u_satrise), default run ({len(u_rs):,} samples); max "
+            f"abs difference of max_u_0, max_u_1, rms_e1 to `satrise.sweep`'s ({n_runs:,} runs)",
+            "",
+            f"{du:.1e} N m (target 1e-9); {dm[0]:.1e} N m, {dm[1]:.1e} N m, {dm[2]:.1e} rad")
+        if not du < 1e-9:
+            raise SystemExit(f"{name} disagrees with satrise: max |du| = {du:.3e} N m")
+
+    def loop_rows(name, t_loop, compile_s):
+        for label, t_rs in (("off", t_off), ("on", t_on)):
+            row(f"default scenario, 20 s at 1 kHz (wall time): `simulate` monitor {label} / "
+                f"{name} loop", f"`simulate` {fmt_time(t_rs)} ({T / t_rs:,.0f}x real time)",
+                f"{name} {fmt_time(t_loop)} ({T / t_loop:,.0f}x real time; compile "
+                f"{compile_s:.1f} s excluded)", ratio(t_loop, t_rs))
+
+    def sweep_rows(name, t_sweep, compile_s):
+        for label, t_rs in (("off", t_sw_off), ("on", t_sw_on)):
+            row(f"{what_grid} on {os.cpu_count()} logical CPUs (wall time): `satrise.sweep` "
+                f"monitor {label} / {name}", f"`sweep` {fmt_time(t_rs)}",
+                f"{name} {fmt_time(t_sweep)} (compile {compile_s:.1f} s excluded)",
+                ratio(t_sweep, t_rs))
+
+    if not HAVE["numba"]:
+        row("Numba @njit loop and prange sweep", "", "skipped: numba missing (pip install numba)")
+    else:
+        import numba
+
+        nb = peers.build_numba()
+        t0 = time.perf_counter()
+        u_nb = nb["run_logged"](p)  # compiles run_logged and run_core
+        c_loop = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        nb["sweep"](rows[:2])  # compiles the prange sweep (any number of rows)
+        c_sweep = time.perf_counter() - t0
+        m_nb = nb["sweep"](rows)
+        check("Numba", u_nb, m_nb)
+        t_nb, _ = wall(lambda: nb["run_logged"](p), rep)
+        t_nbs, _ = wall(lambda: nb["sweep"](rows), rep_sw)
+        loop_rows("Numba `@njit`", t_nb, c_loop)
+        sweep_rows(f"Numba `prange` ({numba.get_num_threads()} threads)", t_nbs, c_sweep)
+
+    if not HAVE["jax"]:
+        row("JAX jit(vmap(scan)) sweep", "", "skipped: jax missing (pip install jax)")
+    else:
+        jx = peers.build_jax(peers.n_terms_of(p), int(p[16]))
+        jnp = jx["jax"].numpy
+        u_jx = np.asarray(jx["run_logged"](jnp.asarray(p)))
+        rows_j = jnp.asarray(rows)
+        t0 = time.perf_counter()
+        compiled = jx["sweep"].lower(rows_j).compile()  # for this batch shape
+        c_sweep = time.perf_counter() - t0
+        m_jx = np.asarray(compiled(rows_j))
+        check("JAX", u_jx, m_jx)
+        t_jx, _ = wall(lambda: compiled(rows_j).block_until_ready(), rep_sw)
+        dev = jx["jax"].devices()[0]
+        sweep_rows(f"JAX `jit(vmap(scan))` float64, {dev.platform.upper()}", t_jx, c_sweep)
+    NOTES.append(
+        "Numba / JAX peers (benches/peers.py): the default scenario written out in scalar "
+        "code, operation for operation as satrise evaluates it (fused multiply-add of the "
+        "sines' arguments as Rust's `mul_add`: llvm.fma in Numba, Dekker/Knuth emulation in "
+        "JAX), `fastmath=False`; the Numba loop logs u (as `simulate` logs its signals) and "
+        "computes max |u| and rms e1 like satrise's metrics; the sweeps return only those "
+        "metrics, checked run by run against `satrise.sweep(base=None, grid={...})`. "
+        "Compilation excluded from the times (warm-up call first), stated beside each.")
+
+
+# ---------------------------------------------------------------------------------------------
 
 
 def cpu_name() -> str:
@@ -676,48 +793,67 @@ def main() -> int:
     ap.add_argument("--out", help="also write the table to this file")
     ap.add_argument("--criterion", help="criterion directory (default: $CARGO_TARGET_DIR/"
                     "criterion, then target/criterion)")
-    ap.add_argument("--quick", action="store_true", help="fewer repeats (for a smoke test)")
+    ap.add_argument("--quick", action="store_true", help="fewer repeats and a 100-run sweep in "
+                    "section 5 (for a smoke test)")
+    ap.add_argument("--only", default="1,2,3,4,5", help="comma-separated sections to run "
+                    "(default all; 3 and 4 build the cargo example print_synthetic_arm)")
     args = ap.parse_args()
+    try:
+        only = {int(x) for x in args.only.split(",") if x.strip()}
+    except ValueError:
+        ap.error(f"--only takes section numbers 1-5, got {args.only!r}")
+    if not only or not only <= {1, 2, 3, 4, 5}:
+        ap.error(f"--only takes section numbers 1-5, got {args.only!r}")
     crit = criterion_index(args.criterion)
 
-    print("1. controller update", file=sys.stderr)
-    bench_controller(crit, args.quick)
-    print("2. two-link closed loop", file=sys.stderr)
-    bench_two_link(args.quick)
+    if 1 in only:
+        print("1. controller update", file=sys.stderr)
+        bench_controller(crit, args.quick)
+    if 2 in only:
+        print("2. two-link closed loop", file=sys.stderr)
+        bench_two_link(args.quick)
 
-    print("3. dynamics against Pinocchio", file=sys.stderr)
     with tempfile.TemporaryDirectory() as tmpdir:
         tmp = pathlib.Path(tmpdir)
-        try:
-            urdf = synthetic_urdf()
-        except (OSError, subprocess.SubprocessError) as e:
-            urdf = None
-            row("synthetic 7-DoF arm (rows 3, 4)", "", f"not measured: cannot run the cargo "
-                f"example print_synthetic_arm ({e})")
+        urdf = None
+        if only & {3, 4}:
+            try:
+                urdf = synthetic_urdf()
+            except (OSError, subprocess.SubprocessError) as e:
+                row("synthetic 7-DoF arm (rows 3, 4)", "", f"not measured: cannot run the cargo "
+                    f"example print_synthetic_arm ({e})")
         if urdf is not None:
             arm_path = tmp / "arm7.urdf"
             arm_path.write_text(urdf)
-        if not HAVE["pinocchio"]:
-            row("dynamics against Pinocchio", "", "skipped: pinocchio missing (pip install pin)")
-        else:
-            if urdf is not None:
-                bench_dynamics_python("synthetic 7-DoF", arm_path, [], args.quick)
-            if not HAVE["example_robot_data"]:
-                row("Panda dynamics", "", "skipped: example-robot-data missing "
-                    "(pip install example-robot-data)")
-            elif not panda_path().is_file():
-                row("Panda dynamics", "", f"skipped: {panda_path()} not found")
+        if 3 in only:
+            print("3. dynamics against Pinocchio", file=sys.stderr)
+            if not HAVE["pinocchio"]:
+                row("dynamics against Pinocchio", "",
+                    "skipped: pinocchio missing (pip install pin)")
             else:
-                bench_dynamics_python("Panda (fingers locked)", panda_path(),
-                                      ["panda_finger_joint1", "panda_finger_joint2"], args.quick)
-            bench_dynamics_core(crit)
-        print("4. 7-DoF closed loop against MuJoCo", file=sys.stderr)
-        if urdf is not None:
-            bench_mujoco(urdf, tmp, args.quick)
+                if urdf is not None:
+                    bench_dynamics_python("synthetic 7-DoF", arm_path, [], args.quick)
+                if not HAVE["example_robot_data"]:
+                    row("Panda dynamics", "", "skipped: example-robot-data missing "
+                        "(pip install example-robot-data)")
+                elif not panda_path().is_file():
+                    row("Panda dynamics", "", f"skipped: {panda_path()} not found")
+                else:
+                    bench_dynamics_python("Panda (fingers locked)", panda_path(),
+                                          ["panda_finger_joint1", "panda_finger_joint2"],
+                                          args.quick)
+                bench_dynamics_core(crit)
+        if 4 in only:
+            print("4. 7-DoF closed loop against MuJoCo", file=sys.stderr)
+            if urdf is not None:
+                bench_mujoco(urdf, tmp, args.quick)
+    if 5 in only:
+        print("5. the default scenario in Numba and JAX", file=sys.stderr)
+        bench_peers(args.quick)
 
     versions = [f"Python {platform.python_version()}", f"numpy {np.__version__}",
                 f"satrise {satrise.__version__}"]
-    for mod in ("pinocchio", "mujoco"):
+    for mod in ("pinocchio", "mujoco", "numba", "jax"):
         if HAVE[mod]:
             versions.append(f"{mod} {importlib.import_module(mod).__version__}")
     lines = [
