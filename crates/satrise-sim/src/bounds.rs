@@ -60,11 +60,11 @@ impl<W> NdEvaluator<W> {
 
     /// [`NdEvaluator::eval`] with the trajectory's sample at `t` given when the caller has
     /// it already (`reference`, which must be `trajectory` at `t`).
-    pub fn eval_with<P: Plant<Workspace = W>>(
+    pub fn eval_with<P: Plant<Workspace = W>, Di: Disturbance + ?Sized>(
         &mut self,
         plant: &P,
         trajectory: &dyn Trajectory,
-        disturbance: &dyn Disturbance,
+        disturbance: &Di,
         t: f64,
         reference: Option<&TrajectorySample>,
     ) {

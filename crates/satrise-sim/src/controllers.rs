@@ -1,35 +1,41 @@
 //! One interface for every controller the simulator, the CLI and Python run: saturated RISE
 //! and the baselines a user would pick instead, switchable by name in a scenario.
 
-use nalgebra::{DMatrix, DVector, Dyn};
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, Dyn, OMatrix, OVector};
 use satrise_core::{
-    BaselineSample, ComputedTorque, DSatRise, Error, Mode, PdFeedforward, Rise, Sample, SaturatedPd,
+    BaselineSample, ComputedTorque, Error, GainError, Gains, Mode, PdFeedforward, PdGains, Rise,
+    Sample, SatRise, SaturatedPd,
 };
 
 /// Everything a controller may read at one sample (all vectors length n). The simulator fills
-/// the model terms a controller [`Needs`] from the controller's model.
+/// the model terms a controller [`Needs`] from the controller's model. `D` is the loop's
+/// dimension: `Const<N>` on the fixed-size path, `Dyn` otherwise.
 #[derive(Debug, Clone, Copy)]
-pub struct ControlInput<'a> {
+pub struct ControlInput<'a, D: Dim = Dyn>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     /// Measured positions.
-    pub q: &'a DVector<f64>,
+    pub q: &'a OVector<f64, D>,
     /// Measured velocities.
-    pub q_dot: &'a DVector<f64>,
+    pub q_dot: &'a OVector<f64, D>,
     /// Desired positions.
-    pub qd: &'a DVector<f64>,
+    pub qd: &'a OVector<f64, D>,
     /// Desired velocities.
-    pub qd_dot: &'a DVector<f64>,
+    pub qd_dot: &'a OVector<f64, D>,
     /// Desired accelerations.
-    pub qd_ddot: &'a DVector<f64>,
+    pub qd_ddot: &'a OVector<f64, D>,
     /// Model inertia `M(q)`.
-    pub m: &'a DMatrix<f64>,
+    pub m: &'a OMatrix<f64, D, D>,
     /// Model `Mdot(q, q')`.
-    pub m_dot: &'a DMatrix<f64>,
+    pub m_dot: &'a OMatrix<f64, D, D>,
     /// Model `Vm(q, q') q' + G(q) + F(q')`.
-    pub bias: &'a DVector<f64>,
+    pub bias: &'a OVector<f64, D>,
     /// Model `G(q)`.
-    pub gravity: &'a DVector<f64>,
+    pub gravity: &'a OVector<f64, D>,
     /// Model inverse dynamics along the desired trajectory.
-    pub feedforward: &'a DVector<f64>,
+    pub feedforward: &'a OVector<f64, D>,
 }
 
 /// Which model terms a controller reads (the simulator computes only those).
@@ -46,23 +52,98 @@ pub struct Needs {
     pub feedforward: bool,
 }
 
-/// Any controller.
+/// Any controller, at the loop's dimension `D` (`Dyn` by default; [`AnyController::to_dim`]
+/// makes the fixed-size twin the simulator runs for n = 1..=7).
 #[derive(Debug, Clone)]
 #[allow(clippy::large_enum_variant)]
-pub enum AnyController {
+pub enum AnyController<D: Dim = Dyn>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
     /// Saturated RISE (the paper's controller).
-    SatRise(DSatRise<f64>),
+    SatRise(SatRise<f64, D>),
     /// The unsaturated RISE of Xian et al. 2004, with optional clamp and anti-windup.
-    Rise(Rise<f64, Dyn>),
+    Rise(Rise<f64, D>),
     /// PD plus model feedforward, clamped.
-    PdFeedforward(PdFeedforward<f64, Dyn>),
+    PdFeedforward(PdFeedforward<f64, D>),
     /// Saturated PD with model gravity.
-    SaturatedPd(SaturatedPd<f64, Dyn>),
+    SaturatedPd(SaturatedPd<f64, D>),
     /// Computed torque with the model, clamped.
-    ComputedTorque(ComputedTorque<f64, Dyn>),
+    ComputedTorque(ComputedTorque<f64, D>),
 }
 
-impl AnyController {
+/// `v` at dimension `d` (the lengths agree: `d` was read off the same controller).
+fn resized<D: Dim, E: Dim>(v: &OVector<f64, E>, d: D) -> OVector<f64, D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<E>,
+{
+    OVector::<f64, D>::from_iterator_generic(d, nalgebra::U1, v.iter().copied())
+}
+
+fn pd_gains<D: Dim, E: Dim>(g: &PdGains<f64, E>, d: D) -> Result<PdGains<f64, D>, GainError>
+where
+    DefaultAllocator: Allocator<D> + Allocator<E>,
+{
+    PdGains::new(resized(g.kp(), d), resized(g.kd(), d))
+}
+
+impl<D: Dim> AnyController<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    /// The same controller, freshly reset, at dimension `d` (which must have this
+    /// controller's number of joints): how the simulator runs a scenario's controller on
+    /// fixed-size vectors.
+    ///
+    /// # Errors
+    /// [`GainError::DimensionMismatch`] when `d` has another number of joints.
+    pub fn to_dim<E: Dim>(&self, d: E) -> Result<AnyController<E>, GainError>
+    where
+        DefaultAllocator: Allocator<E> + Allocator<E, E>,
+    {
+        if d.value() != self.dof() {
+            return Err(GainError::DimensionMismatch {
+                param: satrise_core::Param::Dof,
+                expected: self.dof(),
+                got: d.value(),
+            });
+        }
+        Ok(match self {
+            Self::SatRise(c) => {
+                let g = c.gains();
+                let gains = Gains::new(
+                    g.alpha1(),
+                    g.alpha2(),
+                    g.alpha3(),
+                    resized(g.gamma1(), d),
+                    g.gamma2(),
+                    g.beta(),
+                )?;
+                AnyController::SatRise(SatRise::new(gains, c.law()))
+            }
+            Self::Rise(c) => AnyController::Rise(Rise::new(
+                *c.gains(),
+                d,
+                c.limit().map(|l| resized(l, d)),
+                c.anti_windup(),
+            )?),
+            Self::PdFeedforward(c) => AnyController::PdFeedforward(PdFeedforward::new(
+                pd_gains(c.gains(), d)?,
+                resized(c.limit(), d),
+            )?),
+            Self::SaturatedPd(c) => AnyController::SaturatedPd(SaturatedPd::new(
+                pd_gains(c.gains(), d)?,
+                resized(c.s_p(), d),
+                resized(c.s_d(), d),
+                resized(c.limit(), d),
+            )?),
+            Self::ComputedTorque(c) => AnyController::ComputedTorque(ComputedTorque::new(
+                pd_gains(c.gains(), d)?,
+                resized(c.limit(), d),
+            )?),
+        })
+    }
+
     /// The controller's name as used in scenarios and tables.
     pub fn name(&self) -> &'static str {
         match self {
@@ -139,7 +220,7 @@ impl AnyController {
 
     /// The torque bound the controller guarantees or enforces: gamma1 for SatRISE, the output
     /// clamp for the baselines (`None` for an unclamped RISE).
-    pub fn bound(&self) -> Option<&DVector<f64>> {
+    pub fn bound(&self) -> Option<&OVector<f64, D>> {
         match self {
             Self::SatRise(c) => Some(c.gains().gamma1()),
             Self::Rise(c) => c.limit(),
@@ -155,10 +236,10 @@ impl AnyController {
     /// The controller's typed [`Error`]; it then latches `Faulted`.
     pub fn update(
         &mut self,
-        input: &ControlInput<'_>,
+        input: &ControlInput<'_, D>,
         dt: f64,
-        commanded: &mut DVector<f64>,
-        output: &mut DVector<f64>,
+        commanded: &mut OVector<f64, D>,
+        output: &mut OVector<f64, D>,
     ) -> Result<(), Error> {
         let base = BaselineSample {
             q: input.q,
@@ -208,7 +289,7 @@ impl AnyController {
 
     /// The saturated RISE controller, if this is one (continuous mode and the Lyapunov
     /// monitor need it).
-    pub fn satrise(&self) -> Option<&DSatRise<f64>> {
+    pub fn satrise(&self) -> Option<&SatRise<f64, D>> {
         match self {
             Self::SatRise(c) => Some(c),
             _ => None,
@@ -216,7 +297,7 @@ impl AnyController {
     }
 
     /// Mutable access to the saturated RISE controller, if this is one.
-    pub fn satrise_mut(&mut self) -> Option<&mut DSatRise<f64>> {
+    pub fn satrise_mut(&mut self) -> Option<&mut SatRise<f64, D>> {
         match self {
             Self::SatRise(c) => Some(c),
             _ => None,

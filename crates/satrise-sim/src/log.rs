@@ -1,46 +1,46 @@
 //! The signals of a run, sample by sample, stored flat (row-major: sample, then joint).
 
-use nalgebra::{DVector, Dyn};
-use satrise_core::State;
-
-/// One logged sample, borrowed from the simulator's buffers.
+/// One logged sample, borrowed from the simulator's buffers (each slice has one entry per
+/// joint).
 pub struct LogRow<'a> {
     /// Time in s.
     pub t: f64,
     /// True positions.
-    pub q: &'a DVector<f64>,
+    pub q: &'a [f64],
     /// True velocities.
-    pub qdot: &'a DVector<f64>,
+    pub qdot: &'a [f64],
     /// Desired positions.
-    pub qd: &'a DVector<f64>,
+    pub qd: &'a [f64],
     /// Desired velocities.
-    pub qd_dot: &'a DVector<f64>,
+    pub qd_dot: &'a [f64],
     /// True tracking error `qd - q`.
-    pub e1: &'a DVector<f64>,
+    pub e1: &'a [f64],
     /// The controller's filtered error `e2` (from its measurements).
-    pub e2: &'a DVector<f64>,
+    pub e2: &'a [f64],
     /// Torque applied to the plant (after any actuator clamp).
-    pub u: &'a DVector<f64>,
+    pub u: &'a [f64],
     /// Torque the controller commanded.
-    pub u_commanded: &'a DVector<f64>,
-    /// Controller state `(w, s)`.
-    pub state: &'a State<f64, Dyn>,
+    pub u_commanded: &'a [f64],
+    /// Controller state `w = Tanh(v)`.
+    pub w: &'a [f64],
+    /// Controller state `s = Tanh(ef)`.
+    pub s: &'a [f64],
 }
 
 impl LogRow<'_> {
     /// The per-joint signals in [`SIGNALS`] order.
     pub fn signals(&self) -> [&[f64]; 10] {
         [
-            self.q.as_slice(),
-            self.qdot.as_slice(),
-            self.qd.as_slice(),
-            self.qd_dot.as_slice(),
-            self.e1.as_slice(),
-            self.e2.as_slice(),
-            self.u.as_slice(),
-            self.u_commanded.as_slice(),
-            self.state.w.as_slice(),
-            self.state.s.as_slice(),
+            self.q,
+            self.qdot,
+            self.qd,
+            self.qd_dot,
+            self.e1,
+            self.e2,
+            self.u,
+            self.u_commanded,
+            self.w,
+            self.s,
         ]
     }
 }

@@ -1,6 +1,6 @@
 //! Tracking and torque metrics of a run.
 
-use nalgebra::DVector;
+use nalgebra::{DVector, DVectorView};
 
 /// Windows and thresholds of the metrics.
 #[derive(Debug, Clone, PartialEq)]
@@ -105,13 +105,10 @@ impl Metrics {
 
 impl MetricsAccumulator {
     /// Adds the sample at `t` with true error `e1`, commanded and applied torque.
-    pub fn observe(
-        &mut self,
-        t: f64,
-        e1: &DVector<f64>,
-        commanded: &DVector<f64>,
-        applied: &DVector<f64>,
-    ) {
+    pub fn observe(&mut self, t: f64, e1: &[f64], commanded: &[f64], applied: &[f64]) {
+        // Views over the slices: the same nalgebra reductions as on the vectors themselves.
+        let e1 = DVectorView::from_slice(e1, e1.len());
+        let applied = DVectorView::from_slice(applied, applied.len());
         let dt = self.last_t.map_or(0.0, |l| t - l);
         self.last_t = Some(t);
         self.samples += 1;

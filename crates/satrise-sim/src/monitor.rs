@@ -31,13 +31,13 @@ use crate::plant::Plant;
 use crate::trajectory::{Trajectory, TrajectorySample};
 
 /// The truth the monitor evaluates against.
-pub struct Truth<'a, P: Plant> {
+pub struct Truth<'a, P: Plant, Di: ?Sized = dyn Disturbance> {
     /// The true plant.
     pub plant: &'a P,
     /// The desired trajectory.
     pub trajectory: &'a dyn Trajectory,
     /// The disturbance.
-    pub disturbance: &'a dyn Disturbance,
+    pub disturbance: &'a Di,
     /// The trajectory's sample at the observed time, when the caller has it (saves
     /// evaluating it again); `None` evaluates `trajectory`.
     pub reference: Option<&'a TrajectorySample>,
@@ -235,9 +235,9 @@ impl<W> LyapunovMonitor<W> {
     /// Adds the sample at `t` with the true state, the true acceleration and the
     /// controller's state; returns the sample's row of the series.
     #[allow(clippy::too_many_arguments, clippy::similar_names)]
-    pub fn observe<P: Plant<Workspace = W>>(
+    pub fn observe<P: Plant<Workspace = W>, Di: Disturbance + ?Sized>(
         &mut self,
-        truth: &Truth<'_, P>,
+        truth: &Truth<'_, P, Di>,
         t: f64,
         q: &DVector<f64>,
         qdot: &DVector<f64>,

@@ -1113,11 +1113,36 @@ impl Built {
     }
 
     /// Runs the built scenario with its logged samples going to `sink`, watched and
-    /// cancellable through `control`.
+    /// cancellable through `control`: on fixed-size vectors (`Const<N>`, no heap in the
+    /// loop) for n = 1..=7 joints, on runtime-sized ones otherwise. Both paths give the same
+    /// log bit for bit (tested).
     ///
     /// # Errors
     /// [`ScenarioError::Simulation`] when the run fails, is over budget or is cancelled.
     pub fn run_into(
+        &mut self,
+        sink: &mut dyn Sink,
+        control: &mut RunControl<'_>,
+    ) -> Result<RunReport, ScenarioError> {
+        use crate::plant::Plant as _;
+        match self.plant.dof() {
+            1 => self.run_fixed::<1>(sink, control),
+            2 => self.run_fixed::<2>(sink, control),
+            3 => self.run_fixed::<3>(sink, control),
+            4 => self.run_fixed::<4>(sink, control),
+            5 => self.run_fixed::<5>(sink, control),
+            6 => self.run_fixed::<6>(sink, control),
+            7 => self.run_fixed::<7>(sink, control),
+            _ => self.run_into_dyn(sink, control),
+        }
+    }
+
+    /// [`Built::run_into`] on runtime-sized vectors whatever the number of joints (the
+    /// reference the fixed-size path is checked against).
+    ///
+    /// # Errors
+    /// As [`Built::run_into`].
+    pub fn run_into_dyn(
         &mut self,
         sink: &mut dyn Sink,
         control: &mut RunControl<'_>,
@@ -1135,6 +1160,35 @@ impl Built {
         sim.run_into(
             external,
             &mut self.controller,
+            self.sensor.as_mut(),
+            &self.options,
+            sink,
+            control,
+        )
+        .map_err(ScenarioError::Simulation)
+    }
+
+    fn run_fixed<const N: usize>(
+        &mut self,
+        sink: &mut dyn Sink,
+        control: &mut RunControl<'_>,
+    ) -> Result<RunReport, ScenarioError> {
+        let d = nalgebra::Const::<N>;
+        let mut controller = self.controller.to_dim(d).map_err(ScenarioError::Gains)?;
+        let sim = Simulation {
+            plant: &self.plant,
+            model: &self.model,
+            trajectory: &self.trajectory,
+            disturbance: &self.disturbance,
+        };
+        let external = self
+            .external
+            .as_mut()
+            .map(|e| e as &mut dyn crate::external::ExternalPlant);
+        sim.run_dim(
+            d,
+            external,
+            &mut controller,
             self.sensor.as_mut(),
             &self.options,
             sink,

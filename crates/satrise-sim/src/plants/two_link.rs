@@ -70,9 +70,35 @@ impl Default for TwoLinkArm {
 
 /// Reads the two components of a length-2 vector.
 #[inline]
-#[allow(clippy::indexing_slicing)] // dof = 2 is checked once by the caller (plant.rs contract)
 fn pair(v: &DVector<f64>) -> (f64, f64) {
-    (v[0], v[1])
+    pair_s(v.as_slice())
+}
+
+/// The two entries of `v` (NaN for a slice shorter than 2: dof = 2 is checked once by the
+/// caller, per the plant.rs contract, so that never happens in a run).
+#[inline]
+fn pair_s(v: &[f64]) -> (f64, f64) {
+    match v {
+        [a, b, ..] => (*a, *b),
+        _ => (f64::NAN, f64::NAN),
+    }
+}
+
+/// Writes `x` into the two entries of `out` (nothing for a slice of another length).
+#[inline]
+fn put2(out: &mut [f64], x: Vector2<f64>) {
+    if let [a, b] = out {
+        *a = x.x;
+        *b = x.y;
+    }
+}
+
+/// Writes the 2 x 2 `m` into `out`, column-major (nothing for a slice of another length).
+#[inline]
+fn put22(out: &mut [f64], m: &Matrix2<f64>) {
+    if out.len() == 4 {
+        out.copy_from_slice(m.as_slice());
+    }
 }
 
 impl TwoLinkArm {
@@ -125,21 +151,72 @@ impl TwoLinkArm {
     }
 
     /// The bias torque `Vm(q, q') q' + F(q')` as a fixed-size vector.
-    fn bias2(&self, q: &DVector<f64>, qdot: &DVector<f64>) -> Vector2<f64> {
-        let (_, q2) = pair(q);
-        self.bias_of_sin(q2.sin(), qdot)
+    fn bias2(&self, q: &[f64], qdot: &[f64]) -> Vector2<f64> {
+        let (_, q2) = pair_s(q);
+        self.bias_of_sin(q2.sin(), pair_s(qdot))
     }
 
     /// `Vm(q, q') q' + F(q')` from `sin q2`.
     #[inline]
-    fn bias_of_sin(&self, s2: f64, qdot: &DVector<f64>) -> Vector2<f64> {
-        let (q1d, q2d) = pair(qdot);
+    fn bias_of_sin(&self, s2: f64, (q1d, q2d): (f64, f64)) -> Vector2<f64> {
         let v = self.coriolis_matrix_of_sin(s2, q1d, q2d) * Vector2::new(q1d, q2d);
         let k = self.friction_sharpness;
         Vector2::new(
             v.x + smooth_friction(self.fd[0], self.fs[0], k, q1d),
             v.y + smooth_friction(self.fd[1], self.fs[1], k, q2d),
         )
+    }
+}
+
+/// The plant terms on slices (length 2; matrices column-major, length 4): the code the
+/// [`Plant`] implementation and the simulator's fixed-size path share.
+impl TwoLinkArm {
+    /// `M(q)` into `out`.
+    pub fn mass_matrix_into(&self, q: &[f64], out: &mut [f64]) {
+        put22(out, &self.mass_matrix2(pair_s(q).1));
+    }
+
+    /// `Mdot(q, q')` into `out`.
+    pub fn mass_matrix_dot_into(&self, q: &[f64], qdot: &[f64], out: &mut [f64]) {
+        put22(out, &self.mass_matrix_dot2(pair_s(q).1, pair_s(qdot).1));
+    }
+
+    /// Inverse dynamics `M q'' + Vm q' + F` into `out`.
+    pub fn inverse_dynamics_into(&self, q: &[f64], qdot: &[f64], qddot: &[f64], out: &mut [f64]) {
+        let (_, q2) = pair_s(q);
+        let (a1, a2) = pair_s(qddot);
+        put2(
+            out,
+            self.mass_matrix2(q2) * Vector2::new(a1, a2) + self.bias2(q, qdot),
+        );
+    }
+
+    /// Forward dynamics into `out`; `false` when `M(q)` is not positive definite or the
+    /// result is not finite.
+    pub fn forward_dynamics_into(
+        &self,
+        q: &[f64],
+        qdot: &[f64],
+        tau: &[f64],
+        out: &mut [f64],
+    ) -> bool {
+        let (_, q2) = pair_s(q);
+        // One sin_cos of q2 for M and the Coriolis terms (the same values as sin and cos).
+        let (s2, c2) = q2.sin_cos();
+        let m = self.mass_matrix_of_cos(c2);
+        let (t1, t2) = pair_s(tau);
+        let b = Vector2::new(t1, t2) - self.bias_of_sin(s2, pair_s(qdot));
+        // Closed-form 2 x 2 SPD solve; `!(x > 0)` also rejects NaN.
+        let det = m.m11 * m.m22 - m.m12 * m.m21;
+        if !(m.m11 > 0.0 && det > 0.0 && det.is_finite()) {
+            return false;
+        }
+        let x = Vector2::new(
+            (m.m22 * b.x - m.m12 * b.y) / det,
+            (m.m11 * b.y - m.m21 * b.x) / det,
+        );
+        put2(out, x);
+        x.x.is_finite() && x.y.is_finite()
     }
 }
 
@@ -205,10 +282,12 @@ impl Plant for TwoLinkArm {
         qddot: &DVector<f64>,
         out: &mut DVector<f64>,
     ) {
-        let (_, q2) = pair(q);
-        let (a1, a2) = pair(qddot);
-        let tau = self.mass_matrix2(q2) * Vector2::new(a1, a2) + self.bias2(q, qdot);
-        out.copy_from(&tau);
+        self.inverse_dynamics_into(
+            q.as_slice(),
+            qdot.as_slice(),
+            qddot.as_slice(),
+            out.as_mut_slice(),
+        );
     }
 
     fn forward_dynamics(
@@ -219,23 +298,12 @@ impl Plant for TwoLinkArm {
         tau: &DVector<f64>,
         out: &mut DVector<f64>,
     ) -> bool {
-        let (_, q2) = pair(q);
-        // One sin_cos of q2 for M and the Coriolis terms (the same values as sin and cos).
-        let (s2, c2) = q2.sin_cos();
-        let m = self.mass_matrix_of_cos(c2);
-        let (t1, t2) = pair(tau);
-        let b = Vector2::new(t1, t2) - self.bias_of_sin(s2, qdot);
-        // Closed-form 2 x 2 SPD solve; `!(x > 0)` also rejects NaN.
-        let det = m.m11 * m.m22 - m.m12 * m.m21;
-        if !(m.m11 > 0.0 && det > 0.0 && det.is_finite()) {
-            return false;
-        }
-        let x = Vector2::new(
-            (m.m22 * b.x - m.m12 * b.y) / det,
-            (m.m11 * b.y - m.m21 * b.x) / det,
-        );
-        out.copy_from(&x);
-        x.x.is_finite() && x.y.is_finite()
+        self.forward_dynamics_into(
+            q.as_slice(),
+            qdot.as_slice(),
+            tau.as_slice(),
+            out.as_mut_slice(),
+        )
     }
 
     #[allow(clippy::similar_names)]
