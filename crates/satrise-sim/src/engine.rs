@@ -261,7 +261,7 @@ struct Setup<'r> {
 }
 
 /// The pieces of a run, borrowed for its length.
-struct Parts<'s, 'r, D: Dim, P, Mo, Di: ?Sized>
+struct Engine<'s, 'r, D: Dim, P, Mo, Di: ?Sized>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
@@ -319,22 +319,21 @@ where
         limit: options.actuator_limit.as_ref(),
         decimation: options.decimation.max(1),
     };
-    let mut parts = Parts {
+    let mut engine = Engine {
         sim,
         controller,
         sensor,
         external,
     };
-    parts.controller.reset();
-    if let Some(s) = parts.sensor.as_deref_mut() {
+    engine.controller.reset();
+    if let Some(s) = engine.sensor.as_deref_mut() {
         s.reset();
     }
-    if let Some(engine) = parts.external.as_deref_mut() {
-        engine
-            .reset(&options.q0, &options.qdot0)
+    if let Some(ext) = engine.external.as_deref_mut() {
+        ext.reset(&options.q0, &options.qdot0)
             .map_err(|e| SimError::Invalid(format!("external plant: {e}")))?;
     }
-    let limits = match parts.controller.bound() {
+    let limits = match engine.controller.bound() {
         Some(b) => DVector::from_iterator(n, b.iter().copied()),
         None => options
             .actuator_limit
@@ -342,7 +341,7 @@ where
             .unwrap_or_else(|| DVector::from_element(n, f64::INFINITY)),
     };
     let mut metrics = Metrics::new(limits, options.metrics.clone(), options.duration);
-    let mut monitor = match (monitor_on, parts.controller.satrise()) {
+    let mut monitor = match (monitor_on, engine.controller.satrise()) {
         (true, Some(c)) => Some(LyapunovMonitor::new(sim.plant, &dyn_gains(c.gains())?)),
         _ => None,
     };
@@ -370,8 +369,7 @@ where
     copy_into(lp.x.qdot.as_mut_slice(), options.qdot0.as_slice());
     sink.begin(n, monitor.is_some(), plan.logged)
         .map_err(|e| output_error(&e))?;
-    let looped = sample_loop(
-        &mut parts,
+    let looped = engine.sample_loop(
         &mut lp,
         &setup,
         &mut metrics,
@@ -389,70 +387,6 @@ where
     })
 }
 
-/// The samples `k = 0..=samples`: control, observe, advance.
-fn sample_loop<D, P, Mo, Di>(
-    parts: &mut Parts<'_, '_, D, P, Mo, Di>,
-    lp: &mut LoopState<D, P::DimWorkspace, Mo::DimWorkspace>,
-    setup: &Setup<'_>,
-    metrics: &mut MetricsAccumulator,
-    mut monitor: Option<&mut LyapunovMonitor<<P as Plant>::Workspace>>,
-    sink: &mut dyn Sink,
-    control: &mut RunControl<'_>,
-) -> Result<(), SimError>
-where
-    D: Dim,
-    DefaultAllocator: Allocator<D> + Allocator<D, D>,
-    P: DimPlant<D> + Plant,
-    Mo: DimPlant<D>,
-    Di: Disturbance + ?Sized,
-{
-    let samples = setup.plan.samples;
-    let progress_every = (samples / 100).max(1);
-    // Our RK4 in sampled mode: the first stage of the step after a sample is the plant's
-    // acceleration under the torque just computed, which is also what the monitor needs.
-    let shared_k1 = parts.external.is_none() && !setup.continuous;
-    for k in 0..=samples {
-        #[allow(clippy::cast_precision_loss)]
-        let t = k as f64 * setup.plan.dt;
-        if control.cancelled() {
-            return Err(SimError::Cancelled { t });
-        }
-        if !finite(lp.x.q.as_slice()) {
-            return Err(SimError::Diverged { t, signal: "q" });
-        }
-        if !finite(lp.x.qdot.as_slice()) {
-            return Err(SimError::Diverged { t, signal: "q'" });
-        }
-        control_sample(parts, lp, setup, t)?;
-        let k1_ready = shared_k1 && (k < samples || monitor.is_some());
-        if k1_ready {
-            lp.stage.tau.copy_from(&lp.p.tau);
-            let (x, k1) = (&lp.x, &mut lp.rk.k1);
-            rhs(parts, &mut lp.stage, setup, t, x, k1)?;
-        }
-        observe(
-            parts,
-            lp,
-            setup,
-            t,
-            k,
-            k1_ready,
-            metrics,
-            monitor.as_deref_mut(),
-            sink,
-        )?;
-        if k == samples {
-            break;
-        }
-        if k % progress_every == 0 {
-            #[allow(clippy::cast_precision_loss)]
-            (control.progress)(k as f64 / samples as f64);
-        }
-        advance(parts, lp, setup, t, k1_ready)?;
-    }
-    Ok(())
-}
-
 /// Writes the trajectory at `t` into `p` (and its first three entries at `D`).
 fn reference_at<D: Dim, Wp, Wm>(
     traj: &dyn crate::trajectory::Trajectory,
@@ -467,224 +401,171 @@ fn reference_at<D: Dim, Wp, Wm>(
     copy_into(p.qd_ddot.as_mut_slice(), p.reference.qdd.as_slice());
 }
 
-/// Measures the state `(q, qdot)` at `t` into `p.q_meas`, `p.qdot_meas` (through the
-/// sensor, if any) and writes the reference and the model terms the controller needs.
-#[allow(clippy::too_many_arguments)]
-fn model_terms<D, P, Mo, Di>(
-    sim: &Simulation<'_, P, Mo, Di>,
-    p: &mut Point<D, P::DimWorkspace, Mo::DimWorkspace>,
-    scratch: &mut DynScratch,
-    q: &V<D>,
-    qdot: &V<D>,
-    t: f64,
-    sensor: Option<&mut Sensor>,
-    needs: Needs,
-) where
-    D: Dim,
-    DefaultAllocator: Allocator<D> + Allocator<D, D>,
-    P: DimPlant<D>,
-    Mo: DimPlant<D>,
-    Di: Disturbance + ?Sized,
-{
-    reference_at(sim.trajectory, p, t);
-    if let Some(s) = sensor {
-        copy_into(scratch.q.as_mut_slice(), q.as_slice());
-        copy_into(scratch.qdot.as_mut_slice(), qdot.as_slice());
-        s.measure(t, &scratch.q, &scratch.qdot, &mut scratch.a, &mut scratch.b);
-        copy_into(p.q_meas.as_mut_slice(), scratch.a.as_slice());
-        copy_into(p.qdot_meas.as_mut_slice(), scratch.b.as_slice());
-    } else {
-        p.q_meas.copy_from(q);
-        p.qdot_meas.copy_from(qdot);
-    }
-    let model = sim.model;
-    if needs.inertia {
-        model.dim_mass_matrix(&mut p.model_ws, &p.q_meas, &mut p.m);
-        model.dim_mass_matrix_dot(&mut p.model_ws, &p.q_meas, &p.qdot_meas, &mut p.m_dot);
-    }
-    if needs.bias {
-        p.net.fill(0.0);
-        model.dim_inverse_dynamics(
-            &mut p.model_ws,
-            &p.q_meas,
-            &p.qdot_meas,
-            &p.net,
-            &mut p.bias,
-        );
-    }
-    if needs.gravity {
-        model.dim_gravity(&mut p.model_ws, &p.q_meas, &mut p.gravity);
-    }
-    if needs.feedforward {
-        model.dim_inverse_dynamics(
-            &mut p.model_ws,
-            &p.qd,
-            &p.qd_dot,
-            &p.qd_ddot,
-            &mut p.feedforward,
-        );
-    }
-}
-
-/// The plant's acceleration at `(q, qdot)` under `p.tau` and `d(t)`, into `qddot`.
-fn acceleration<D, P, Mo, Di>(
-    sim: &Simulation<'_, P, Mo, Di>,
-    p: &mut Point<D, P::DimWorkspace, Mo::DimWorkspace>,
-    t: f64,
-    q: &V<D>,
-    qdot: &V<D>,
-    qddot: &mut V<D>,
-) -> Result<(), SimError>
+/// The loop's functions, over the run's borrowed pieces (`self`) and its state (`lp`).
+impl<'r, D, P, Mo, Di> Engine<'_, 'r, D, P, Mo, Di>
 where
     D: Dim,
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
-    P: DimPlant<D>,
+    P: DimPlant<D> + Plant,
     Mo: DimPlant<D>,
     Di: Disturbance + ?Sized,
 {
-    // Bitwise time equality: the same time always gives the same d(t).
-    #[allow(clippy::float_cmp)]
-    if p.d_t != t {
-        sim.disturbance.value(t, &mut p.dist, &mut p.d_dyn);
-        copy_into(p.d.as_mut_slice(), p.d_dyn.as_slice());
-        p.d_t = t;
-    }
-    p.net.zip_zip_apply(&p.tau, &p.d, |n, tau, d| *n = tau - d);
-    if sim
-        .plant
-        .dim_forward_dynamics(&mut p.plant_ws, q, qdot, &p.net, qddot)
-    {
+    /// The samples `k = 0..=samples`: control, observe, advance.
+    fn sample_loop(
+        &mut self,
+        lp: &mut LoopState<D, P::DimWorkspace, Mo::DimWorkspace>,
+        setup: &Setup<'_>,
+        metrics: &mut MetricsAccumulator,
+        mut monitor: Option<&mut LyapunovMonitor<<P as Plant>::Workspace>>,
+        sink: &mut dyn Sink,
+        control: &mut RunControl<'_>,
+    ) -> Result<(), SimError> {
+        let samples = setup.plan.samples;
+        let progress_every = (samples / 100).max(1);
+        // Our RK4 in sampled mode: the first stage of the step after a sample is the plant's
+        // acceleration under the torque just computed, which is also what the monitor needs.
+        let shared_k1 = self.external.is_none() && !setup.continuous;
+        for k in 0..=samples {
+            #[allow(clippy::cast_precision_loss)]
+            let t = k as f64 * setup.plan.dt;
+            if control.cancelled() {
+                return Err(SimError::Cancelled { t });
+            }
+            if !finite(lp.x.q.as_slice()) {
+                return Err(SimError::Diverged { t, signal: "q" });
+            }
+            if !finite(lp.x.qdot.as_slice()) {
+                return Err(SimError::Diverged { t, signal: "q'" });
+            }
+            self.control_sample(lp, setup, t)?;
+            let k1_ready = shared_k1 && (k < samples || monitor.is_some());
+            if k1_ready {
+                lp.stage.tau.copy_from(&lp.p.tau);
+                let (x, k1) = (&lp.x, &mut lp.rk.k1);
+                self.rhs(&mut lp.stage, setup, t, x, k1)?;
+            }
+            self.observe(
+                lp,
+                setup,
+                t,
+                k,
+                k1_ready,
+                metrics,
+                monitor.as_deref_mut(),
+                sink,
+            )?;
+            if k == samples {
+                break;
+            }
+            if k % progress_every == 0 {
+                #[allow(clippy::cast_precision_loss)]
+                (control.progress)(k as f64 / samples as f64);
+            }
+            self.advance(lp, setup, t, k1_ready)?;
+        }
         Ok(())
-    } else {
-        Err(SimError::Diverged { t, signal: "M(q)" })
     }
-}
 
-/// The ODE's right-hand side at a stage `(t, x)` into `dx`. Sampled: the held torque in
-/// `p.tau`. Continuous: the controller is evaluated here and `dx` holds `(w', s')` too.
-fn rhs<D, P, Mo, Di>(
-    parts: &mut Parts<'_, '_, D, P, Mo, Di>,
-    p: &mut Point<D, P::DimWorkspace, Mo::DimWorkspace>,
-    setup: &Setup<'_>,
-    t: f64,
-    x: &X<D>,
-    dx: &mut X<D>,
-) -> Result<(), SimError>
-where
-    D: Dim,
-    DefaultAllocator: Allocator<D> + Allocator<D, D>,
-    P: DimPlant<D>,
-    Mo: DimPlant<D>,
-    Di: Disturbance + ?Sized,
-{
-    if !finite(x.q.as_slice()) {
-        return Err(SimError::Diverged { t, signal: "q" });
+    /// Measures the state `(q, qdot)` at `t` into `p.q_meas`, `p.qdot_meas` (through the
+    /// sensor, if any) and writes the reference and the model terms the controller needs.
+    #[allow(clippy::too_many_arguments)]
+    fn model_terms(
+        sim: &Simulation<'r, P, Mo, Di>,
+        p: &mut Point<D, P::DimWorkspace, Mo::DimWorkspace>,
+        scratch: &mut DynScratch,
+        q: &V<D>,
+        qdot: &V<D>,
+        t: f64,
+        sensor: Option<&mut Sensor>,
+        needs: Needs,
+    ) {
+        reference_at(sim.trajectory, p, t);
+        if let Some(s) = sensor {
+            copy_into(scratch.q.as_mut_slice(), q.as_slice());
+            copy_into(scratch.qdot.as_mut_slice(), qdot.as_slice());
+            s.measure(t, &scratch.q, &scratch.qdot, &mut scratch.a, &mut scratch.b);
+            copy_into(p.q_meas.as_mut_slice(), scratch.a.as_slice());
+            copy_into(p.qdot_meas.as_mut_slice(), scratch.b.as_slice());
+        } else {
+            p.q_meas.copy_from(q);
+            p.qdot_meas.copy_from(qdot);
+        }
+        let model = sim.model;
+        if needs.inertia {
+            model.dim_mass_matrix(&mut p.model_ws, &p.q_meas, &mut p.m);
+            model.dim_mass_matrix_dot(&mut p.model_ws, &p.q_meas, &p.qdot_meas, &mut p.m_dot);
+        }
+        if needs.bias {
+            p.net.fill(0.0);
+            model.dim_inverse_dynamics(
+                &mut p.model_ws,
+                &p.q_meas,
+                &p.qdot_meas,
+                &p.net,
+                &mut p.bias,
+            );
+        }
+        if needs.gravity {
+            model.dim_gravity(&mut p.model_ws, &p.q_meas, &mut p.gravity);
+        }
+        if needs.feedforward {
+            model.dim_inverse_dynamics(
+                &mut p.model_ws,
+                &p.qd,
+                &p.qd_dot,
+                &p.qd_ddot,
+                &mut p.feedforward,
+            );
+        }
     }
-    if !finite(x.qdot.as_slice()) {
-        return Err(SimError::Diverged { t, signal: "q'" });
+
+    /// The plant's acceleration at `(q, qdot)` under `p.tau` and `d(t)`, into `qddot`.
+    fn acceleration(
+        sim: &Simulation<'r, P, Mo, Di>,
+        p: &mut Point<D, P::DimWorkspace, Mo::DimWorkspace>,
+        t: f64,
+        q: &V<D>,
+        qdot: &V<D>,
+        qddot: &mut V<D>,
+    ) -> Result<(), SimError> {
+        // Bitwise time equality: the same time always gives the same d(t).
+        #[allow(clippy::float_cmp)]
+        if p.d_t != t {
+            sim.disturbance.value(t, &mut p.dist, &mut p.d_dyn);
+            copy_into(p.d.as_mut_slice(), p.d_dyn.as_slice());
+            p.d_t = t;
+        }
+        p.net.zip_zip_apply(&p.tau, &p.d, |n, tau, d| *n = tau - d);
+        if sim
+            .plant
+            .dim_forward_dynamics(&mut p.plant_ws, q, qdot, &p.net, qddot)
+        {
+            Ok(())
+        } else {
+            Err(SimError::Diverged { t, signal: "M(q)" })
+        }
     }
-    if let (true, Some(controller)) = (setup.continuous, parts.controller.satrise_mut()) {
-        model_terms_no_sensor(parts.sim, p, &x.q, &x.qdot, t);
-        p.state.w.copy_from(&x.w);
-        p.state.s.copy_from(&x.s);
-        let sample = Sample {
-            q: &p.q_meas,
-            q_dot: &p.qdot_meas,
-            qd: &p.qd,
-            qd_dot: &p.qd_dot,
-            m: &p.m,
-            m_dot: &p.m_dot,
-        };
-        let sig = controller
-            .derivative(&p.state, &sample, &mut p.deriv)
-            .map_err(|source| SimError::Controller { t, source })?;
-        p.tau.copy_from(&sig.u);
-        clamp_torque(&mut p.tau, setup.limit);
-        dx.w.copy_from(&p.deriv.w);
-        dx.s.copy_from(&p.deriv.s);
-    }
-    acceleration(parts.sim, p, t, &x.q, &x.qdot, &mut dx.qdot)?;
-    dx.q.copy_from(&x.qdot);
-    Ok(())
-}
 
-/// [`model_terms`] for continuous mode's stages: the true state, `M` and `Mdot` only.
-fn model_terms_no_sensor<D, P, Mo, Di>(
-    sim: &Simulation<'_, P, Mo, Di>,
-    p: &mut Point<D, P::DimWorkspace, Mo::DimWorkspace>,
-    q: &V<D>,
-    qdot: &V<D>,
-    t: f64,
-) where
-    D: Dim,
-    DefaultAllocator: Allocator<D> + Allocator<D, D>,
-    P: DimPlant<D>,
-    Mo: DimPlant<D>,
-    Di: Disturbance + ?Sized,
-{
-    reference_at(sim.trajectory, p, t);
-    p.q_meas.copy_from(q);
-    p.qdot_meas.copy_from(qdot);
-    sim.model
-        .dim_mass_matrix(&mut p.model_ws, &p.q_meas, &mut p.m);
-    sim.model
-        .dim_mass_matrix_dot(&mut p.model_ws, &p.q_meas, &p.qdot_meas, &mut p.m_dot);
-}
-
-/// One classical RK4 step of size `h` from `(t0, x)` with `k1 = f(t0, x)` already in
-/// `lp.rk.k1`: stages at `t0 + h/2` (twice, sharing one `d(t)`) and `t0 + h`; the same
-/// arithmetic as [`crate::integrator::Rk4`], so results are bit-identical to it.
-fn rk4_step<D, P, Mo, Di>(
-    parts: &mut Parts<'_, '_, D, P, Mo, Di>,
-    lp: &mut LoopState<D, P::DimWorkspace, Mo::DimWorkspace>,
-    setup: &Setup<'_>,
-    t0: f64,
-) -> Result<(), SimError>
-where
-    D: Dim,
-    DefaultAllocator: Allocator<D> + Allocator<D, D>,
-    P: DimPlant<D>,
-    Mo: DimPlant<D>,
-    Di: Disturbance + ?Sized,
-{
-    let h = setup.h;
-    let half = 0.5 * h;
-    let full = setup.continuous;
-    let rk = &mut lp.rk;
-    let stage = &mut lp.stage;
-    rk.xs.set_axpy(&lp.x, half, &rk.k1, full);
-    rhs(parts, stage, setup, t0 + half, &rk.xs, &mut rk.k2)?;
-    rk.xs.set_axpy(&lp.x, half, &rk.k2, full);
-    rhs(parts, stage, setup, t0 + half, &rk.xs, &mut rk.k3)?;
-    rk.xs.set_axpy(&lp.x, h, &rk.k3, full);
-    rhs(parts, stage, setup, t0 + h, &rk.xs, &mut rk.k4)?;
-    // x += h/6 (k1 + 2 k2 + 2 k3 + k4), accumulated in k1.
-    rk.k1.axpy(2.0, &rk.k2, full);
-    rk.k1.axpy(2.0, &rk.k3, full);
-    rk.k1.axpy(1.0, &rk.k4, full);
-    lp.x.axpy(h / 6.0, &rk.k1, full);
-    Ok(())
-}
-
-/// The controller at time `t`: measure, evaluate the model terms, update, and put the
-/// commanded and applied (held, clamped) torques into `lp.p`.
-fn control_sample<D, P, Mo, Di>(
-    parts: &mut Parts<'_, '_, D, P, Mo, Di>,
-    lp: &mut LoopState<D, P::DimWorkspace, Mo::DimWorkspace>,
-    setup: &Setup<'_>,
-    t: f64,
-) -> Result<(), SimError>
-where
-    D: Dim,
-    DefaultAllocator: Allocator<D> + Allocator<D, D>,
-    P: DimPlant<D>,
-    Mo: DimPlant<D>,
-    Di: Disturbance + ?Sized,
-{
-    let p = &mut lp.p;
-    if setup.continuous {
-        model_terms_no_sensor(parts.sim, p, &lp.x.q, &lp.x.qdot, t);
-        if let Some(sat) = parts.controller.satrise_mut() {
+    /// The ODE's right-hand side at a stage `(t, x)` into `dx`. Sampled: the held torque in
+    /// `p.tau`. Continuous: the controller is evaluated here and `dx` holds `(w', s')` too.
+    fn rhs(
+        &mut self,
+        p: &mut Point<D, P::DimWorkspace, Mo::DimWorkspace>,
+        setup: &Setup<'_>,
+        t: f64,
+        x: &X<D>,
+        dx: &mut X<D>,
+    ) -> Result<(), SimError> {
+        if !finite(x.q.as_slice()) {
+            return Err(SimError::Diverged { t, signal: "q" });
+        }
+        if !finite(x.qdot.as_slice()) {
+            return Err(SimError::Diverged { t, signal: "q'" });
+        }
+        if let (true, Some(controller)) = (setup.continuous, self.controller.satrise_mut()) {
+            Self::model_terms_no_sensor(self.sim, p, &x.q, &x.qdot, t);
+            p.state.w.copy_from(&x.w);
+            p.state.s.copy_from(&x.s);
             let sample = Sample {
                 q: &p.q_meas,
                 q_dot: &p.qdot_meas,
@@ -693,190 +574,254 @@ where
                 m: &p.m,
                 m_dot: &p.m_dot,
             };
-            p.state.w.copy_from(&lp.x.w);
-            p.state.s.copy_from(&lp.x.s);
-            sat.set_state(&p.state)
-                .map_err(|source| SimError::Controller { t, source })?;
-            let sig = sat
+            let sig = controller
                 .derivative(&p.state, &sample, &mut p.deriv)
                 .map_err(|source| SimError::Controller { t, source })?;
-            p.commanded.copy_from(&sig.u);
             p.tau.copy_from(&sig.u);
+            clamp_torque(&mut p.tau, setup.limit);
+            dx.w.copy_from(&p.deriv.w);
+            dx.s.copy_from(&p.deriv.s);
         }
-    } else {
-        let needs = parts.controller.needs();
-        model_terms(
-            parts.sim,
-            p,
-            &mut lp.scratch,
-            &lp.x.q,
-            &lp.x.qdot,
-            t,
-            parts.sensor.as_deref_mut(),
-            needs,
-        );
-        let input = ControlInput {
-            q: &p.q_meas,
-            q_dot: &p.qdot_meas,
-            qd: &p.qd,
-            qd_dot: &p.qd_dot,
-            qd_ddot: &p.qd_ddot,
-            m: &p.m,
-            m_dot: &p.m_dot,
-            bias: &p.bias,
-            gravity: &p.gravity,
-            feedforward: &p.feedforward,
-        };
-        parts
-            .controller
-            .update(&input, setup.plan.dt, &mut lp.cmd, &mut lp.out)
-            .map_err(|source| SimError::Controller { t, source })?;
-        if setup.delay {
-            p.commanded.copy_from(&lp.held_cmd);
-            p.tau.copy_from(&lp.held);
-            lp.held_cmd.copy_from(&lp.cmd);
-            lp.held.copy_from(&lp.out);
-        } else {
-            p.commanded.copy_from(&lp.cmd);
-            p.tau.copy_from(&lp.out);
-        }
+        Self::acceleration(self.sim, p, t, &x.q, &x.qdot, &mut dx.qdot)?;
+        dx.q.copy_from(&x.qdot);
+        Ok(())
     }
-    clamp_torque(&mut p.tau, setup.limit);
-    Ok(())
-}
 
-/// The sample seen by the monitor (with `q''` from the step's first stage when
-/// `k1_ready`), the metrics and, every `decimation`-th sample, the sink.
-#[allow(clippy::too_many_arguments)]
-fn observe<D, P, Mo, Di>(
-    parts: &mut Parts<'_, '_, D, P, Mo, Di>,
-    lp: &mut LoopState<D, P::DimWorkspace, Mo::DimWorkspace>,
-    setup: &Setup<'_>,
-    t: f64,
-    k: usize,
-    k1_ready: bool,
-    metrics: &mut MetricsAccumulator,
-    monitor: Option<&mut LyapunovMonitor<<P as Plant>::Workspace>>,
-    sink: &mut dyn Sink,
-) -> Result<(), SimError>
-where
-    D: Dim,
-    DefaultAllocator: Allocator<D> + Allocator<D, D>,
-    P: DimPlant<D> + Plant,
-    Mo: DimPlant<D>,
-    Di: Disturbance + ?Sized,
-{
-    let sim = parts.sim;
-    let mon_row = match monitor {
-        Some(mon) => {
-            let qddot = if k1_ready {
-                &lp.rk.k1.qdot
-            } else {
-                acceleration(sim, &mut lp.p, t, &lp.x.q, &lp.x.qdot, &mut lp.qddot)?;
-                &lp.qddot
-            };
-            let s = &mut lp.scratch;
-            copy_into(s.q.as_mut_slice(), lp.x.q.as_slice());
-            copy_into(s.qdot.as_mut_slice(), lp.x.qdot.as_slice());
-            copy_into(s.a.as_mut_slice(), qddot.as_slice());
-            if let Some(c) = parts.controller.satrise() {
-                copy_into(s.state.w.as_mut_slice(), c.state().w.as_slice());
-                copy_into(s.state.s.as_mut_slice(), c.state().s.as_slice());
+    /// [`model_terms`] for continuous mode's stages: the true state, `M` and `Mdot` only.
+    fn model_terms_no_sensor(
+        sim: &Simulation<'r, P, Mo, Di>,
+        p: &mut Point<D, P::DimWorkspace, Mo::DimWorkspace>,
+        q: &V<D>,
+        qdot: &V<D>,
+        t: f64,
+    ) {
+        reference_at(sim.trajectory, p, t);
+        p.q_meas.copy_from(q);
+        p.qdot_meas.copy_from(qdot);
+        sim.model
+            .dim_mass_matrix(&mut p.model_ws, &p.q_meas, &mut p.m);
+        sim.model
+            .dim_mass_matrix_dot(&mut p.model_ws, &p.q_meas, &p.qdot_meas, &mut p.m_dot);
+    }
+
+    /// One classical RK4 step of size `h` from `(t0, x)` with `k1 = f(t0, x)` already in
+    /// `lp.rk.k1`: stages at `t0 + h/2` (twice, sharing one `d(t)`) and `t0 + h`; the same
+    /// arithmetic as [`crate::integrator::Rk4`], so results are bit-identical to it.
+    fn rk4_step(
+        &mut self,
+        lp: &mut LoopState<D, P::DimWorkspace, Mo::DimWorkspace>,
+        setup: &Setup<'_>,
+        t0: f64,
+    ) -> Result<(), SimError> {
+        let h = setup.h;
+        let half = 0.5 * h;
+        let full = setup.continuous;
+        let rk = &mut lp.rk;
+        let stage = &mut lp.stage;
+        rk.xs.set_axpy(&lp.x, half, &rk.k1, full);
+        self.rhs(stage, setup, t0 + half, &rk.xs, &mut rk.k2)?;
+        rk.xs.set_axpy(&lp.x, half, &rk.k2, full);
+        self.rhs(stage, setup, t0 + half, &rk.xs, &mut rk.k3)?;
+        rk.xs.set_axpy(&lp.x, h, &rk.k3, full);
+        self.rhs(stage, setup, t0 + h, &rk.xs, &mut rk.k4)?;
+        // x += h/6 (k1 + 2 k2 + 2 k3 + k4), accumulated in k1.
+        rk.k1.axpy(2.0, &rk.k2, full);
+        rk.k1.axpy(2.0, &rk.k3, full);
+        rk.k1.axpy(1.0, &rk.k4, full);
+        lp.x.axpy(h / 6.0, &rk.k1, full);
+        Ok(())
+    }
+
+    /// The controller at time `t`: measure, evaluate the model terms, update, and put the
+    /// commanded and applied (held, clamped) torques into `lp.p`.
+    fn control_sample(
+        &mut self,
+        lp: &mut LoopState<D, P::DimWorkspace, Mo::DimWorkspace>,
+        setup: &Setup<'_>,
+        t: f64,
+    ) -> Result<(), SimError> {
+        let p = &mut lp.p;
+        if setup.continuous {
+            Self::model_terms_no_sensor(self.sim, p, &lp.x.q, &lp.x.qdot, t);
+            if let Some(sat) = self.controller.satrise_mut() {
+                let sample = Sample {
+                    q: &p.q_meas,
+                    q_dot: &p.qdot_meas,
+                    qd: &p.qd,
+                    qd_dot: &p.qd_dot,
+                    m: &p.m,
+                    m_dot: &p.m_dot,
+                };
+                p.state.w.copy_from(&lp.x.w);
+                p.state.s.copy_from(&lp.x.s);
+                sat.set_state(&p.state)
+                    .map_err(|source| SimError::Controller { t, source })?;
+                let sig = sat
+                    .derivative(&p.state, &sample, &mut p.deriv)
+                    .map_err(|source| SimError::Controller { t, source })?;
+                p.commanded.copy_from(&sig.u);
+                p.tau.copy_from(&sig.u);
             }
-            let truth = Truth {
-                plant: sim.plant,
-                trajectory: sim.trajectory,
-                disturbance: sim.disturbance,
-                reference: Some(&lp.p.reference),
+        } else {
+            let needs = self.controller.needs();
+            Self::model_terms(
+                self.sim,
+                p,
+                &mut lp.scratch,
+                &lp.x.q,
+                &lp.x.qdot,
+                t,
+                self.sensor.as_deref_mut(),
+                needs,
+            );
+            let input = ControlInput {
+                q: &p.q_meas,
+                q_dot: &p.qdot_meas,
+                qd: &p.qd,
+                qd_dot: &p.qd_dot,
+                qd_ddot: &p.qd_ddot,
+                m: &p.m,
+                m_dot: &p.m_dot,
+                bias: &p.bias,
+                gravity: &p.gravity,
+                feedforward: &p.feedforward,
             };
-            Some(mon.observe(&truth, t, &s.q, &s.qdot, &s.a, &s.state))
+            self.controller
+                .update(&input, setup.plan.dt, &mut lp.cmd, &mut lp.out)
+                .map_err(|source| SimError::Controller { t, source })?;
+            if setup.delay {
+                p.commanded.copy_from(&lp.held_cmd);
+                p.tau.copy_from(&lp.held);
+                lp.held_cmd.copy_from(&lp.cmd);
+                lp.held.copy_from(&lp.out);
+            } else {
+                p.commanded.copy_from(&lp.cmd);
+                p.tau.copy_from(&lp.out);
+            }
         }
-        None => None,
-    };
-    let p = &mut lp.p;
-    p.e1.copy_from(&p.qd);
-    p.e1 -= &lp.x.q;
-    metrics.observe(t, p.e1.as_slice(), p.commanded.as_slice(), p.tau.as_slice());
-    if k % setup.decimation == 0 {
-        let zero = lp.zero.as_slice();
-        let (e2, w, s): (&[f64], &[f64], &[f64]) = match parts.controller.satrise() {
-            Some(c) => (
-                c.signals().e2.as_slice(),
-                c.state().w.as_slice(),
-                c.state().s.as_slice(),
-            ),
-            None => (zero, zero, zero),
-        };
-        let row = LogRow {
-            t,
-            q: lp.x.q.as_slice(),
-            qdot: lp.x.qdot.as_slice(),
-            qd: p.reference.q.as_slice(),
-            qd_dot: p.reference.qd.as_slice(),
-            e1: p.e1.as_slice(),
-            e2,
-            u: p.tau.as_slice(),
-            u_commanded: p.commanded.as_slice(),
-            w,
-            s,
-        };
-        sink.sample(&row, mon_row.as_ref())
-            .map_err(|e| output_error(&e))?;
+        clamp_torque(&mut p.tau, setup.limit);
+        Ok(())
     }
-    Ok(())
-}
 
-/// Advances from sample `t` to the next in `substeps` RK4 steps (or through the external
-/// engine). With `k1_ready`, the first step's `k1` is already in `lp.rk.k1`.
-fn advance<D, P, Mo, Di>(
-    parts: &mut Parts<'_, '_, D, P, Mo, Di>,
-    lp: &mut LoopState<D, P::DimWorkspace, Mo::DimWorkspace>,
-    setup: &Setup<'_>,
-    t: f64,
-    mut k1_ready: bool,
-) -> Result<(), SimError>
-where
-    D: Dim,
-    DefaultAllocator: Allocator<D> + Allocator<D, D>,
-    P: DimPlant<D>,
-    Mo: DimPlant<D>,
-    Di: Disturbance + ?Sized,
-{
-    let h = setup.h;
-    lp.stage.tau.copy_from(&lp.p.tau);
-    if let Some(engine) = parts.external.as_deref_mut() {
-        let s = &mut lp.scratch;
+    /// The sample seen by the monitor (with `q''` from the step's first stage when
+    /// `k1_ready`), the metrics and, every `decimation`-th sample, the sink.
+    #[allow(clippy::too_many_arguments)]
+    fn observe(
+        &mut self,
+        lp: &mut LoopState<D, P::DimWorkspace, Mo::DimWorkspace>,
+        setup: &Setup<'_>,
+        t: f64,
+        k: usize,
+        k1_ready: bool,
+        metrics: &mut MetricsAccumulator,
+        monitor: Option<&mut LyapunovMonitor<<P as Plant>::Workspace>>,
+        sink: &mut dyn Sink,
+    ) -> Result<(), SimError> {
+        let sim = self.sim;
+        let mon_row = match monitor {
+            Some(mon) => {
+                let qddot = if k1_ready {
+                    &lp.rk.k1.qdot
+                } else {
+                    Self::acceleration(sim, &mut lp.p, t, &lp.x.q, &lp.x.qdot, &mut lp.qddot)?;
+                    &lp.qddot
+                };
+                let s = &mut lp.scratch;
+                copy_into(s.q.as_mut_slice(), lp.x.q.as_slice());
+                copy_into(s.qdot.as_mut_slice(), lp.x.qdot.as_slice());
+                copy_into(s.a.as_mut_slice(), qddot.as_slice());
+                if let Some(c) = self.controller.satrise() {
+                    copy_into(s.state.w.as_mut_slice(), c.state().w.as_slice());
+                    copy_into(s.state.s.as_mut_slice(), c.state().s.as_slice());
+                }
+                let truth = Truth {
+                    plant: sim.plant,
+                    trajectory: sim.trajectory,
+                    disturbance: sim.disturbance,
+                    reference: Some(&lp.p.reference),
+                };
+                Some(mon.observe(&truth, t, &s.q, &s.qdot, &s.a, &s.state))
+            }
+            None => None,
+        };
+        let p = &mut lp.p;
+        p.e1.copy_from(&p.qd);
+        p.e1 -= &lp.x.q;
+        metrics.observe(t, p.e1.as_slice(), p.commanded.as_slice(), p.tau.as_slice());
+        if k % setup.decimation == 0 {
+            let zero = lp.zero.as_slice();
+            let (e2, w, s): (&[f64], &[f64], &[f64]) = match self.controller.satrise() {
+                Some(c) => (
+                    c.signals().e2.as_slice(),
+                    c.state().w.as_slice(),
+                    c.state().s.as_slice(),
+                ),
+                None => (zero, zero, zero),
+            };
+            let row = LogRow {
+                t,
+                q: lp.x.q.as_slice(),
+                qdot: lp.x.qdot.as_slice(),
+                qd: p.reference.q.as_slice(),
+                qd_dot: p.reference.qd.as_slice(),
+                e1: p.e1.as_slice(),
+                e2,
+                u: p.tau.as_slice(),
+                u_commanded: p.commanded.as_slice(),
+                w,
+                s,
+            };
+            sink.sample(&row, mon_row.as_ref())
+                .map_err(|e| output_error(&e))?;
+        }
+        Ok(())
+    }
+
+    /// Advances from sample `t` to the next in `substeps` RK4 steps (or through the external
+    /// engine). With `k1_ready`, the first step's `k1` is already in `lp.rk.k1`.
+    fn advance(
+        &mut self,
+        lp: &mut LoopState<D, P::DimWorkspace, Mo::DimWorkspace>,
+        setup: &Setup<'_>,
+        t: f64,
+        mut k1_ready: bool,
+    ) -> Result<(), SimError> {
+        let h = setup.h;
+        lp.stage.tau.copy_from(&lp.p.tau);
+        if let Some(engine) = self.external.as_deref_mut() {
+            let s = &mut lp.scratch;
+            for j in 0..setup.plan.substeps {
+                #[allow(clippy::cast_precision_loss)]
+                let tj = t + j as f64 * h;
+                let st = &mut lp.stage;
+                self.sim.disturbance.value(tj, &mut st.dist, &mut s.a);
+                for ((o, tau), d) in s.b.iter_mut().zip(st.tau.iter()).zip(s.a.iter()) {
+                    *o = tau - d;
+                }
+                engine.step(&s.b, h).map_err(|_| SimError::Diverged {
+                    t: tj,
+                    signal: "external plant state",
+                })?;
+            }
+            engine.state(&mut s.q, &mut s.qdot);
+            copy_into(lp.x.q.as_mut_slice(), s.q.as_slice());
+            copy_into(lp.x.qdot.as_mut_slice(), s.qdot.as_slice());
+            return Ok(());
+        }
         for j in 0..setup.plan.substeps {
             #[allow(clippy::cast_precision_loss)]
             let tj = t + j as f64 * h;
-            let st = &mut lp.stage;
-            parts.sim.disturbance.value(tj, &mut st.dist, &mut s.a);
-            for ((o, tau), d) in s.b.iter_mut().zip(st.tau.iter()).zip(s.a.iter()) {
-                *o = tau - d;
+            if !k1_ready {
+                let (x, k1) = (&lp.x, &mut lp.rk.k1);
+                self.rhs(&mut lp.stage, setup, tj, x, k1)?;
             }
-            engine.step(&s.b, h).map_err(|_| SimError::Diverged {
-                t: tj,
-                signal: "external plant state",
-            })?;
+            k1_ready = false;
+            self.rk4_step(lp, setup, tj)?;
         }
-        engine.state(&mut s.q, &mut s.qdot);
-        copy_into(lp.x.q.as_mut_slice(), s.q.as_slice());
-        copy_into(lp.x.qdot.as_mut_slice(), s.qdot.as_slice());
-        return Ok(());
-    }
-    for j in 0..setup.plan.substeps {
-        #[allow(clippy::cast_precision_loss)]
-        let tj = t + j as f64 * h;
-        if !k1_ready {
-            let (x, k1) = (&lp.x, &mut lp.rk.k1);
-            rhs(parts, &mut lp.stage, setup, tj, x, k1)?;
+        if setup.continuous {
+            lp.x.w.apply(|v| *v = v.clamp(-1.0, 1.0));
+            lp.x.s.apply(|v| *v = v.clamp(-1.0, 1.0));
         }
-        k1_ready = false;
-        rk4_step(parts, lp, setup, tj)?;
+        Ok(())
     }
-    if setup.continuous {
-        lp.x.w.apply(|v| *v = v.clamp(-1.0, 1.0));
-        lp.x.s.apply(|v| *v = v.clamp(-1.0, 1.0));
-    }
-    Ok(())
 }

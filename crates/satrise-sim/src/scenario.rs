@@ -1147,25 +1147,8 @@ impl Built {
         sink: &mut dyn Sink,
         control: &mut RunControl<'_>,
     ) -> Result<RunReport, ScenarioError> {
-        let sim = Simulation {
-            plant: &self.plant,
-            model: &self.model,
-            trajectory: &self.trajectory,
-            disturbance: &self.disturbance,
-        };
-        let external = self
-            .external
-            .as_mut()
-            .map(|e| e as &mut dyn crate::external::ExternalPlant);
-        sim.run_into(
-            external,
-            &mut self.controller,
-            self.sensor.as_mut(),
-            &self.options,
-            sink,
-            control,
-        )
-        .map_err(ScenarioError::Simulation)
+        use crate::plant::Plant as _;
+        self.run_at(nalgebra::Dyn(self.plant.dof()), sink, control)
     }
 
     fn run_fixed<const N: usize>(
@@ -1173,7 +1156,23 @@ impl Built {
         sink: &mut dyn Sink,
         control: &mut RunControl<'_>,
     ) -> Result<RunReport, ScenarioError> {
-        let d = nalgebra::Const::<N>;
+        self.run_at(nalgebra::Const::<N>, sink, control)
+    }
+
+    /// The run at dimension `d`, with a fresh copy of the controller at `d` (`self.controller`
+    /// stays as built: every run starts from the same one).
+    fn run_at<D: nalgebra::Dim>(
+        &mut self,
+        d: D,
+        sink: &mut dyn Sink,
+        control: &mut RunControl<'_>,
+    ) -> Result<RunReport, ScenarioError>
+    where
+        nalgebra::DefaultAllocator:
+            nalgebra::allocator::Allocator<D> + nalgebra::allocator::Allocator<D, D>,
+        AnyPlant: crate::dim_plant::DimPlant<D>,
+        ScaledModel<AnyPlant>: crate::dim_plant::DimPlant<D>,
+    {
         let mut controller = self.controller.to_dim(d).map_err(ScenarioError::Gains)?;
         let sim = Simulation {
             plant: &self.plant,
