@@ -1,7 +1,7 @@
 //! Long Rust work from Python: run with the GIL released, stop on Ctrl-C, report progress.
 //!
 //! `Python::check_signals` needs the GIL, so the work runs on a scoped thread while the
-//! calling thread waits for it with the GIL released, re-attaching every [`POLL`] to check for
+//! calling thread waits for it with the GIL released, re-attaching every `POLL` (20 ms) to check for
 //! signals and to report progress. On `KeyboardInterrupt` (or any error a signal handler
 //! raises) it sets the shared cancel flag, which every run checks at each sample, waits for
 //! the work to stop and raises: no partial result, nothing touched after the interrupt.
@@ -105,7 +105,7 @@ impl Progress {
 }
 
 /// Runs `work` with the GIL released, interruptible by Ctrl-C, reporting `shared.done` out of
-/// `total` to `progress` about every [`POLL`] and at the end.
+/// `total` to `progress` about every 20 ms and at the end.
 ///
 /// # Errors
 /// `KeyboardInterrupt` (or whatever a signal handler or the progress callable raised) after

@@ -2,12 +2,12 @@
 //! vector on the stack, loops unrolled), `Dyn` otherwise. [`crate::simulate`] holds the
 //! public API (options, errors, budget, sinks) and calls [`run`].
 //!
-//! One state ([`LoopState`]) and small functions over it:
-//! - [`control_sample`]: measure, evaluate the model terms, update the controller, hold its
+//! One state (`LoopState`) and small methods of `Engine` (the run's borrowed pieces) over it:
+//! - `control_sample`: measure, evaluate the model terms, update the controller, hold its
 //!   torque;
-//! - [`observe`]: the monitor, the metrics and the sink see the sample;
-//! - [`advance`]: the plant (and, continuous, the controller state) to the next sample, by
-//!   RK4 ([`rk4_step`] over [`rhs`]) or through an external engine.
+//! - `observe`: the monitor, the metrics and the sink see the sample;
+//! - `advance`: the plant (and, continuous, the controller state) to the next sample, by
+//!   RK4 (`rk4_step` over `rhs`) or through an external engine.
 //!
 //! On the fixed-size path nothing per RK4 stage allocates, copies a state vector or calls
 //! through `&dyn` (the plant and the disturbance are static types; `d(t)` is evaluated once

@@ -13,6 +13,12 @@
 //! * [`linalg`]: an in-place Cholesky solve used by the plants' forward dynamics.
 //! * [`monitor`]: `V_L` (31) and `P` (29) along a run; [`lyapunov`]: whether `V_L` can
 //!   decrease near the origin at all for given gains.
+//! * [`simulate`]: the closed loop's API (options, errors, the work and storage [`Budget`],
+//!   [`simulate::RunControl`] for progress and cancellation); the loop itself is generic over
+//!   the dimension and runs on fixed-size vectors for n = 1..=7 (see [`dim_plant`]), with
+//!   every logged sample going to a [`sink::Sink`] (memory, streamed CSV, none).
+//!
+//! [`Budget`]: simulate::Budget
 
 pub mod any_plant;
 pub mod bounds;
