@@ -88,6 +88,13 @@ CASES: list[tuple[str, Callable[[], Any], type[BaseException], str]] = [
     ("scenario urdf missing", lambda: satrise.simulate({"plant": {"kind": "urdf", "path": "/nonexistent.urdf"}, "controller": {"alpha1": 1.0, "alpha2": 1.0, "alpha3": 1.0, "gamma1": 1.0, "gamma2": 1.0, "beta": 1.0}, "trajectory": {"joints": []}, "simulation": {"duration": 1.0, "period": 0.01}}), satrise.UrdfError, "invalid scenario: plant: URDF file not found: /nonexistent.urdf"),
     ("run too long", lambda: satrise.simulate(**{"simulation.duration": 1e12}), satrise.ScenarioError, "simulation.duration, simulation.period, simulation.substeps: the run needs 2.000e15 joint-steps, over the budget of 1.000e10 joint-steps"),
     ("period tiny", lambda: satrise.simulate(**{"simulation.period": 1e-300}), satrise.ScenarioError, "joint-steps, over the budget of 1.000e10 joint-steps"),
+    ("friction sharpness negative", lambda: satrise.simulate(**{"plant.friction_sharpness": -1.0}), satrise.ScenarioError, "invalid scenario: plant.friction_sharpness: must be finite and >= 0"),
+    ("pendulum viscous negative", lambda: satrise.simulate(**{"plant": {"kind": "pendulum", "length": 0.5, "mass": 1.0, "viscous": -50.0}}), satrise.ScenarioError, "invalid scenario: plant.viscous: must be finite and >= 0"),
+    ("metrics window NaN", lambda: satrise.simulate(**{"metrics.window_start": float("nan")}), satrise.ScenarioError, "invalid scenario: metrics.window_start: must be finite"),
+    ("metrics window after the run", lambda: satrise.simulate(**{"metrics.window_start": 1e9}), satrise.ScenarioError, "metrics.window_start: must be finite, >= 0 and before simulation.duration"),
+    ("saturation threshold negative", lambda: satrise.simulate(**{"metrics.saturation_threshold": -1.0}), satrise.ScenarioError, "invalid scenario: metrics.saturation_threshold: must be in (0, 1]"),
+    ("gaussian width zero", lambda: satrise.simulate(**{"disturbance.joints": [[{"kind": "gaussian", "amplitude": 1.0, "center": 1.0, "width": 0.0}], []]}), satrise.ScenarioError, "invalid scenario: disturbance.joints[0][0].width: must be finite and > 0"),
+    ("continuous mode substeps", lambda: satrise.simulate(**{"simulation.mode": "continuous", "simulation.substeps": 4}), satrise.ScenarioError, "invalid scenario: simulation.substeps: is not used in continuous mode"),
     ("sweep scenarios not a list", lambda: satrise.sweep("x.toml"), satrise.InputError, "scenarios must be a list, got str"),
     ("sweep grid not a list", lambda: satrise.sweep(grid={"controller.beta": 1.0}), satrise.InputError, "must be a list of values, got float"),
 ]

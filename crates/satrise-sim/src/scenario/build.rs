@@ -385,6 +385,7 @@ impl Scenario {
         base: &Path,
         controller: &ControllerSpec,
     ) -> Result<Built, ScenarioError> {
+        self.validate()?;
         let plant = self.plant.build(base)?;
         let n = plant.dof();
         let model_inner = match &self.model.plant {

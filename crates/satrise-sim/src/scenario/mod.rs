@@ -7,6 +7,7 @@
 
 mod build;
 mod spec;
+mod validate;
 
 pub use build::Built;
 pub use spec::*;

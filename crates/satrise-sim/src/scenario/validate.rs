@@ -1,0 +1,198 @@
+//! How a scenario is checked: one pass over the values the runtime objects would otherwise
+//! accept silently (a negative damping, a zero width, a metric window outside the run),
+//! shared by TOML files and Python dicts (both arrive as a [`Scenario`]). Each error names its
+//! key. Checks that a constructor makes itself (gains, the sensor, URDF robots, the n-link
+//! arm) stay with that constructor, so there is one rule per value.
+
+use super::ScenarioError;
+use super::spec::{JointTrajectorySpec, ModeSpec, PlantSpec, Scenario, TermSpec};
+
+fn invalid(key: String, message: &str) -> ScenarioError {
+    ScenarioError::Invalid {
+        key,
+        message: message.into(),
+    }
+}
+
+/// `x` finite and `>= 0`.
+fn nonnegative(key: impl FnOnce() -> String, x: f64) -> Result<(), ScenarioError> {
+    if x.is_finite() && x >= 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(key(), "must be finite and >= 0"))
+    }
+}
+
+/// `x` finite and `> 0`.
+fn positive(key: impl FnOnce() -> String, x: f64) -> Result<(), ScenarioError> {
+    if x.is_finite() && x > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(key(), "must be finite and > 0"))
+    }
+}
+
+fn finite(key: impl FnOnce() -> String, x: f64) -> Result<(), ScenarioError> {
+    if x.is_finite() {
+        Ok(())
+    } else {
+        Err(invalid(key(), "must be finite"))
+    }
+}
+
+impl Scenario {
+    /// Checks the values no constructor checks: the analytic plants' friction, the
+    /// trajectory and disturbance terms, the metric window and threshold, and the options
+    /// continuous mode ignores.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Invalid`] naming the first offending key.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        self.validate_plant()?;
+        self.validate_trajectory()?;
+        self.validate_disturbance()?;
+        self.validate_simulation()
+    }
+
+    fn validate_plant(&self) -> Result<(), ScenarioError> {
+        match &self.plant {
+            PlantSpec::TwoLink {
+                fd,
+                fs,
+                friction_sharpness,
+                ..
+            } => {
+                for (name, v) in [("fd", fd), ("fs", fs)] {
+                    for (i, x) in v.iter().flatten().enumerate() {
+                        nonnegative(|| format!("plant.{name}[{i}]"), *x)?;
+                    }
+                }
+                if let Some(k) = friction_sharpness {
+                    nonnegative(|| "plant.friction_sharpness".into(), *k)?;
+                }
+            }
+            PlantSpec::Pendulum {
+                viscous, coulomb, ..
+            } => {
+                nonnegative(|| "plant.viscous".into(), *viscous)?;
+                nonnegative(|| "plant.coulomb".into(), *coulomb)?;
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn validate_trajectory(&self) -> Result<(), ScenarioError> {
+        for (i, j) in self.trajectory.joints.iter().enumerate() {
+            let key = |name: &str| format!("trajectory.joints[{i}].{name}");
+            match *j {
+                JointTrajectorySpec::Sine {
+                    offset,
+                    amplitude,
+                    omega,
+                    phase,
+                    start_rate,
+                } => {
+                    for (name, x) in [
+                        ("offset", offset),
+                        ("amplitude", amplitude),
+                        ("omega", omega),
+                        ("phase", phase),
+                    ] {
+                        finite(|| key(name), x)?;
+                    }
+                    if let Some(c) = start_rate {
+                        nonnegative(|| key("start_rate"), c)?;
+                    }
+                }
+                JointTrajectorySpec::PointToPoint {
+                    start,
+                    end,
+                    t0,
+                    duration,
+                } => {
+                    finite(|| key("start"), start)?;
+                    finite(|| key("end"), end)?;
+                    finite(|| key("t0"), t0)?;
+                    positive(|| key("duration"), duration)?;
+                }
+                JointTrajectorySpec::Constant { value } => finite(|| key("value"), value)?,
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_disturbance(&self) -> Result<(), ScenarioError> {
+        for (i, terms) in self.disturbance.joints.iter().enumerate() {
+            for (k, term) in terms.iter().enumerate() {
+                let key = |name: &str| format!("disturbance.joints[{i}][{k}].{name}");
+                match *term {
+                    TermSpec::Constant { amplitude } => finite(|| key("amplitude"), amplitude)?,
+                    TermSpec::Sine {
+                        amplitude,
+                        omega,
+                        phase,
+                    } => {
+                        finite(|| key("amplitude"), amplitude)?;
+                        finite(|| key("omega"), omega)?;
+                        finite(|| key("phase"), phase)?;
+                    }
+                    TermSpec::Gaussian {
+                        amplitude,
+                        center,
+                        width,
+                    } => {
+                        finite(|| key("amplitude"), amplitude)?;
+                        finite(|| key("center"), center)?;
+                        positive(|| key("width"), width)?;
+                    }
+                    TermSpec::Bump {
+                        amplitude,
+                        center,
+                        half_width,
+                    } => {
+                        finite(|| key("amplitude"), amplitude)?;
+                        finite(|| key("center"), center)?;
+                        positive(|| key("half_width"), half_width)?;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn validate_simulation(&self) -> Result<(), ScenarioError> {
+        let s = &self.simulation;
+        if let Some(w) = self.metrics.window_start {
+            if !(w.is_finite() && w >= 0.0 && w < s.duration) {
+                return Err(invalid(
+                    "metrics.window_start".into(),
+                    "must be finite, >= 0 and before simulation.duration (the window would be empty)",
+                ));
+            }
+        }
+        if let Some(x) = self.metrics.saturation_threshold {
+            if !(x.is_finite() && x > 0.0 && x <= 1.0) {
+                return Err(invalid(
+                    "metrics.saturation_threshold".into(),
+                    "must be in (0, 1] (a share of the torque bound)",
+                ));
+            }
+        }
+        if s.mode == ModeSpec::Continuous {
+            if s.substeps != 1 {
+                return Err(invalid(
+                    "simulation.substeps".into(),
+                    "is not used in continuous mode (its RK4 step is simulation.period)",
+                ));
+            }
+            if s.delay {
+                return Err(invalid(
+                    "simulation.delay".into(),
+                    "is not used in continuous mode (the controller runs on the true state)",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
