@@ -26,6 +26,31 @@ fn list_text(v: &[f64]) -> String {
     format!("[{}]", items.join(", "))
 }
 
+/// Most joints a `dof=` argument may ask for (robots have tens; this keeps a mistyped
+/// `dof=10**12` from allocating terabytes, which aborts the interpreter).
+pub const MAX_DOF: usize = 100_000;
+
+/// The `dof=` argument: an int in `1..=MAX_DOF`, or `ShapeError` naming it.
+fn dof_arg(py: Python<'_>, dof: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
+    let Some(d) = dof.filter(|d| !d.is_none()) else {
+        return Ok(None);
+    };
+    match d
+        .extract::<i64>()
+        .ok()
+        .and_then(|n| usize::try_from(n).ok())
+    {
+        Some(n) if (1..=MAX_DOF).contains(&n) => Ok(Some(n)),
+        _ => Err(errors::shape(
+            py,
+            format!(
+                "dof must be an int from 1 to {MAX_DOF}, got {}",
+                d.repr().map_or_else(|_| "?".into(), |r| r.to_string())
+            ),
+        )),
+    }
+}
+
 /// `gamma1` as a vector: a sequence of bounds, or one number with `dof`.
 fn gamma1_vector(
     py: Python<'_>,
@@ -68,8 +93,9 @@ impl Gains {
         gamma1: &Bound<'_, PyAny>,
         gamma2: f64,
         beta: f64,
-        dof: Option<usize>,
+        dof: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        let dof = dof_arg(py, dof)?;
         let g1 = gamma1_vector(py, gamma1, dof)?;
         CoreGains::new(alpha1, alpha2, alpha3, g1, gamma2, beta)
             .map(|inner| Self { inner })

@@ -30,11 +30,34 @@ fn scenario_err(py: Python<'_>, message: impl Into<String>) -> PyErr {
     errors::new_err(py, Kind::Scenario, message)
 }
 
+/// Deepest nesting of dicts and lists a scenario may have (real ones have three or four
+/// levels; a dict that contains itself would otherwise recurse until the stack overflows).
+pub const MAX_DEPTH: usize = 64;
+
 /// A Python value as a TOML value; `None` in a dict drops the key.
 ///
 /// # Errors
-/// `ScenarioError` naming `key` for a value TOML cannot hold.
+/// `ScenarioError` naming `key` for a value TOML cannot hold, or nested deeper than
+/// [`MAX_DEPTH`].
 pub fn to_toml(py: Python<'_>, obj: &Bound<'_, PyAny>, key: &str) -> PyResult<Option<Value>> {
+    to_toml_at(py, obj, key, 0)
+}
+
+fn to_toml_at(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    key: &str,
+    depth: usize,
+) -> PyResult<Option<Value>> {
+    if depth > MAX_DEPTH {
+        let shown: String = key.chars().take(120).collect();
+        return Err(scenario_err(
+            py,
+            format!(
+                "{shown}...: nested deeper than {MAX_DEPTH} levels (a dict or list that contains itself?)"
+            ),
+        ));
+    }
     if obj.is_none() {
         return Ok(None);
     }
@@ -70,7 +93,7 @@ pub fn to_toml(py: Python<'_>, obj: &Bound<'_, PyAny>, key: &str) -> PyResult<Op
             } else {
                 format!("{key}.{k}")
             };
-            if let Some(v) = to_toml(py, &v, &sub)? {
+            if let Some(v) = to_toml_at(py, &v, &sub, depth + 1)? {
                 t.insert(k, v);
             }
         }
@@ -80,7 +103,7 @@ pub fn to_toml(py: Python<'_>, obj: &Bound<'_, PyAny>, key: &str) -> PyResult<Op
         let mut items = Vec::new();
         for (i, v) in obj.try_iter()?.enumerate() {
             let v = v?;
-            match to_toml(py, &v, &format!("{key}[{i}]"))? {
+            match to_toml_at(py, &v, &format!("{key}[{i}]"), depth + 1)? {
                 Some(v) => items.push(v),
                 None => {
                     return Err(scenario_err(
@@ -95,12 +118,12 @@ pub fn to_toml(py: Python<'_>, obj: &Bound<'_, PyAny>, key: &str) -> PyResult<Op
     // NumPy arrays and scalars (and anything else with tolist()).
     if obj.hasattr("tolist")? && obj.hasattr("dtype")? {
         let plain = obj.call_method0("tolist")?;
-        return to_toml(py, &plain, key);
+        return to_toml_at(py, &plain, key, depth + 1);
     }
     // pathlib.Path and other os.PathLike values.
     if obj.hasattr("__fspath__")? {
         let plain = obj.call_method0("__fspath__")?;
-        return to_toml(py, &plain, key);
+        return to_toml_at(py, &plain, key, depth + 1);
     }
     Err(scenario_err(
         py,

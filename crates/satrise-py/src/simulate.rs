@@ -42,6 +42,7 @@ fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict
     d.set_item("max_e1", m.max_e1)?;
     d.set_item("max_e1_overall", m.max_e1_overall)?;
     d.set_item("saturation_share", m.saturation_share)?;
+    d.set_item("saturation_threshold", m.saturation_threshold)?;
     d.set_item("last_saturated", m.last_saturated)?;
     d.set_item("control_energy", m.control_energy)?;
     d.set_item("bound_violations", m.bound_violations)?;

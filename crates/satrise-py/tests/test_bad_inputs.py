@@ -27,6 +27,18 @@ def ctrl_update(**kw: Any) -> Any:
 URDF = "<robot name='r'><link name='a'/><link name='b'><inertial><mass value='1'/><inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link><joint name='j' type='revolute'><parent link='a'/><child link='b'/><axis xyz='0 0 1'/><limit effort='1' velocity='1' lower='-1' upper='1'/></joint></robot>"
 
 
+def _self_referencing() -> dict[str, Any]:
+    x: dict[str, Any] = {"a": {}}
+    x["a"]["self"] = x["a"]
+    return x
+
+
+def _self_list() -> list[Any]:
+    x: list[Any] = []
+    x.append(x)
+    return x
+
+
 CASES: list[tuple[str, Callable[[], Any], type[BaseException], str]] = [
     # gains
     ("negative alpha1", lambda: satrise.Gains(-1.0, 1.0, 1.0, [1.0], 1.0, 1.0), satrise.GainError, "alpha1 must be > 0"),
@@ -95,6 +107,11 @@ CASES: list[tuple[str, Callable[[], Any], type[BaseException], str]] = [
     ("saturation threshold negative", lambda: satrise.simulate(**{"metrics.saturation_threshold": -1.0}), satrise.ScenarioError, "invalid scenario: metrics.saturation_threshold: must be in (0, 1]"),
     ("gaussian width zero", lambda: satrise.simulate(**{"disturbance.joints": [[{"kind": "gaussian", "amplitude": 1.0, "center": 1.0, "width": 0.0}], []]}), satrise.ScenarioError, "invalid scenario: disturbance.joints[0][0].width: must be finite and > 0"),
     ("continuous mode substeps", lambda: satrise.simulate(**{"simulation.mode": "continuous", "simulation.substeps": 4}), satrise.ScenarioError, "invalid scenario: simulation.substeps: is not used in continuous mode"),
+    ("gains dof huge", lambda: satrise.Gains(6, 1, 40, 30.0, 40, 26, dof=10**12), satrise.ShapeError, "dof must be an int from 1 to 100000, got 1000000000000"),
+    ("gains dof 2**63", lambda: satrise.Gains(6, 1, 40, 30.0, 40, 26, dof=2**63), satrise.ShapeError, "dof must be an int from 1 to 100000, got 9223372036854775808"),
+    ("gains dof negative", lambda: satrise.Gains(6, 1, 40, 30.0, 40, 26, dof=-1), satrise.ShapeError, "dof must be an int from 1 to 100000, got -1"),
+    ("scenario dict containing itself", lambda: satrise.simulate(_self_referencing()), satrise.ScenarioError, "nested deeper than 64 levels (a dict or list that contains itself?)"),
+    ("scenario list containing itself", lambda: satrise.simulate(**{"simulation.q0": _self_list()}), satrise.ScenarioError, "nested deeper than 64 levels"),
     ("sweep scenarios not a list", lambda: satrise.sweep("x.toml"), satrise.InputError, "scenarios must be a list, got str"),
     ("sweep grid not a list", lambda: satrise.sweep(grid={"controller.beta": 1.0}), satrise.InputError, "must be a list of values, got float"),
 ]

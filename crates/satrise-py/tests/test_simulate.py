@@ -163,3 +163,10 @@ def test_runs_release_the_gil() -> None:
     assert len(results) == 2
     # With the GIL held by the runs, this thread could not have spun while they ran.
     assert spins > 10_000
+
+
+def test_summary_names_the_saturation_threshold_used() -> None:
+    r = satrise.simulate(None, **{"metrics.saturation_threshold": 0.9, "simulation.duration": 1.0})
+    assert r.metrics["saturation_threshold"] == 0.9
+    assert "time near saturation (>= 90%)" in r.summary()
+    assert "(>= 95%)" in satrise.simulate(None, **{"simulation.duration": 1.0}).summary()

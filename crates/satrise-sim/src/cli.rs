@@ -301,6 +301,14 @@ fn built_logged(built: &crate::scenario::Built) -> usize {
         .map_or(0, |p| p.logged)
 }
 
+/// The summary's label for the share of samples near the bound, with the threshold used.
+fn near_saturation_label(m: &crate::metrics::Metrics) -> String {
+    format!(
+        "time near saturation (>= {}%)",
+        100.0 * m.saturation_threshold
+    )
+}
+
 /// The summary table of a run.
 pub fn summary(name: &str, r: &SimResult) -> String {
     let m = &r.metrics;
@@ -334,7 +342,7 @@ pub fn summary(name: &str, r: &SimResult) -> String {
     let _ = writeln!(
         s,
         "{:<40} {:>13.2}%",
-        "time near saturation (>= 95%)",
+        near_saturation_label(m),
         100.0 * m.saturation_share
     );
     let last = m

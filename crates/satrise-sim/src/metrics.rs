@@ -43,6 +43,8 @@ pub struct Metrics {
     pub limit: Vec<f64>,
     /// Share of samples (over the run, over joints) with `|u_i| >= threshold * limit_i`.
     pub saturation_share: f64,
+    /// The `threshold` of [`Metrics::saturation_share`] (a share of the bound, in (0, 1]).
+    pub saturation_threshold: f64,
     /// Time of the last sample with any joint near saturation (s), if any.
     pub last_saturated: Option<f64>,
     /// Control energy `sum_k |u(t_k)|^2 dt` (N^2 m^2 s).
@@ -173,6 +175,7 @@ impl MetricsAccumulator {
             max_u_commanded: self.max_u_cmd,
             limit: self.limit.iter().copied().collect(),
             saturation_share: self.near as f64 / (self.samples.max(1) as f64 * n),
+            saturation_threshold: self.opts.saturation_threshold,
             last_saturated: self.last_saturated,
             control_energy: self.energy,
             bound_violations: self.violations,
