@@ -228,28 +228,38 @@ fn vector(key: &str, v: Option<&Vec<f64>>, n: usize) -> Result<DVector<f64>, Sce
 }
 
 impl PlantSpec {
+    /// The two-link arm a `two_link` spec declares (the defaults where a key is missing);
+    /// `None` for other kinds.
+    fn two_link_arm(&self) -> Option<TwoLinkArm> {
+        let Self::TwoLink {
+            p1,
+            p2,
+            p3,
+            fd,
+            fs,
+            friction_sharpness,
+            ..
+        } = self
+        else {
+            return None;
+        };
+        let d = TwoLinkArm::default();
+        Some(TwoLinkArm {
+            p1: p1.unwrap_or(d.p1),
+            p2: p2.unwrap_or(d.p2),
+            p3: p3.unwrap_or(d.p3),
+            fd: fd.unwrap_or(d.fd),
+            fs: fs.unwrap_or(d.fs),
+            friction_sharpness: friction_sharpness.unwrap_or(d.friction_sharpness),
+        })
+    }
+
     /// The URDF text and loader options of a generated robot: a `two_link` arm with
     /// `urdf = true` or a `synthetic_arm`; `None` for other kinds.
     pub fn urdf_text(&self) -> Option<(String, ModelOptions)> {
         match self {
-            Self::TwoLink {
-                p1,
-                p2,
-                p3,
-                fd,
-                fs,
-                friction_sharpness,
-                urdf: true,
-            } => {
-                let d = TwoLinkArm::default();
-                let arm = TwoLinkArm {
-                    p1: p1.unwrap_or(d.p1),
-                    p2: p2.unwrap_or(d.p2),
-                    p3: p3.unwrap_or(d.p3),
-                    fd: fd.unwrap_or(d.fd),
-                    fs: fs.unwrap_or(d.fs),
-                    friction_sharpness: friction_sharpness.unwrap_or(d.friction_sharpness),
-                };
+            Self::TwoLink { urdf: true, .. } => {
+                let arm = self.two_link_arm()?;
                 let options = ModelOptions {
                     friction_sharpness: arm.friction_sharpness,
                     ..ModelOptions::default()
@@ -270,24 +280,10 @@ impl PlantSpec {
     /// [`ScenarioError::Robot`] or [`ScenarioError::NLink`] when the plant is rejected.
     pub fn build(&self, base: &Path) -> Result<AnyPlant, ScenarioError> {
         Ok(match self {
-            Self::TwoLink {
-                p1,
-                p2,
-                p3,
-                fd,
-                fs,
-                friction_sharpness,
-                urdf,
-            } => {
-                let d = TwoLinkArm::default();
-                let arm = TwoLinkArm {
-                    p1: p1.unwrap_or(d.p1),
-                    p2: p2.unwrap_or(d.p2),
-                    p3: p3.unwrap_or(d.p3),
-                    fd: fd.unwrap_or(d.fd),
-                    fs: fs.unwrap_or(d.fs),
-                    friction_sharpness: friction_sharpness.unwrap_or(d.friction_sharpness),
-                };
+            Self::TwoLink { urdf, .. } => {
+                let arm = self
+                    .two_link_arm()
+                    .ok_or_else(|| invalid("plant", "is not a two_link arm"))?;
                 let ok = [arm.p1, arm.p2, arm.p3]
                     .iter()
                     .all(|p| p.is_finite() && *p > 0.0)
