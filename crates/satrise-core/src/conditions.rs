@@ -1,10 +1,13 @@
-//! The paper's sufficient gain conditions (23)-(26) and lambda (24).
+//! The paper's sufficient gain conditions (23)-(26) and lambda (24), beside the
+//! Routh-Hurwitz test of the loop's linearisation ([`crate::hurwitz`]), which they do not
+//! imply.
 
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, RealField};
 
 use crate::error::{Condition, GainError, Param};
 use crate::gains::{Gains, check_gain};
+use crate::hurwitz::{HurwitzCheck, hurwitz_check};
 
 /// Bounds on the plant and the desired trajectory that the conditions need.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,12 +82,28 @@ pub struct ConditionReport<T> {
     /// Whether gamma1 is one number. The paper's proof covers only that case; with per-joint
     /// bounds the report uses the conservative extremes above and is a heuristic check.
     pub uniform_gamma1: bool,
+    /// The Routh-Hurwitz test of the linearisation at the origin ([`crate::hurwitz`]) for the
+    /// worst joint (the smallest [`HurwitzCheck::relative_margin`]; the first joint on a tie).
+    /// Not implied by (23)-(26). Exact for one joint of constant inertia under the `derived`
+    /// law; for general plants an indication.
+    pub hurwitz: HurwitzCheck<T>,
 }
 
 impl<T: RealField + Copy> ConditionReport<T> {
-    /// Whether (25) and (26) all hold (then lambda > 0 too).
+    /// Whether (25) and (26) all hold (then lambda > 0 too). The paper's conditions only:
+    /// see [`ConditionReport::all_hold_and_hurwitz`].
     pub fn all_hold(&self) -> bool {
         self.checks.iter().all(Check::holds) && self.lambda > T::zero()
+    }
+
+    /// Whether every joint's linearisation passes the Routh-Hurwitz test.
+    pub fn is_hurwitz(&self) -> bool {
+        self.hurwitz.holds()
+    }
+
+    /// Whether (25)-(26) hold and every joint's linearisation is Hurwitz.
+    pub fn all_hold_and_hurwitz(&self) -> bool {
+        self.all_hold() && self.is_hurwitz()
     }
 
     /// The check of one condition.
@@ -109,6 +128,12 @@ impl<T: RealField + Copy> ConditionReport<T> {
 /// let report = check_conditions(&gains, &b, (2.0_f64 / 20.0).sqrt(), 0.5).unwrap();
 /// assert!(report.all_hold());
 /// assert!(report.lambda > 0.0);
+/// assert!(report.is_hurwitz());
+///
+/// // (25)-(26) hold, but the linearisation is not Hurwitz (gamma1 < alpha1).
+/// let bad = Gains::<f64, U2>::uniform(3.0, 0.1, 1.0, 1.0, 1.0, 20.0).unwrap();
+/// let report = check_conditions(&bad, &Bounds { m_lower: 1.0, zeta_nd1: 1.0, zeta_nd2: 1.0 }, 1.5_f64.sqrt(), 0.5).unwrap();
+/// assert!(report.all_hold() && !report.is_hurwitz());
 /// ```
 pub fn check_conditions<T: RealField + Copy, D: Dim>(
     gains: &Gains<T, D>,
@@ -177,5 +202,33 @@ where
         gamma1_min: g_min,
         gamma1_max: g_max,
         uniform_gamma1: gains.is_uniform(),
+        hurwitz: worst_hurwitz(gains),
     })
+}
+
+/// The Routh-Hurwitz test of the joint with the smallest relative margin.
+fn worst_hurwitz<T: RealField + Copy, D: Dim>(gains: &Gains<T, D>) -> HurwitzCheck<T>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    let test = |joint, g1| {
+        hurwitz_check(
+            joint,
+            gains.alpha1(),
+            gains.alpha2(),
+            gains.alpha3(),
+            g1,
+            gains.gamma2(),
+        )
+    };
+    let mut worst = test(0, gains.gamma1_min());
+    let mut first = true;
+    for (joint, &g1) in gains.gamma1().iter().enumerate() {
+        let h = test(joint, g1);
+        if first || h.relative_margin() < worst.relative_margin() {
+            worst = h;
+            first = false;
+        }
+    }
+    worst
 }

@@ -1,4 +1,5 @@
-//! A gain designer: from torque limits and bounds to gains that satisfy (25)-(26).
+//! A gain designer: from torque limits and bounds to gains that satisfy (25)-(26) and make
+//! every joint's linearisation Hurwitz ([`crate::hurwitz`]).
 
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OVector, RealField};
@@ -20,9 +21,12 @@ pub struct DesignSpec<T> {
     pub margin: T,
     /// The split of (23), `gamma_a = fraction * m_lower * gamma1` (default 1/2).
     pub gamma_a_fraction: T,
-    /// Fixed alpha1, or `None` (chosen as `max(2, margin / 2)`: a convergence rate, free).
+    /// Fixed alpha1, or `None` (chosen as `max(2, margin / 2)`: a convergence rate, free;
+    /// lowered to `sqrt(gamma1_min / 2)` when that is not below `gamma1_min / margin`, since
+    /// the linearisation is Hurwitz only if `gamma1 > alpha1`).
     pub alpha1: Option<T>,
-    /// Fixed alpha2, or `None` (chosen as 1: free).
+    /// Fixed alpha2, or `None` (chosen as 1, raised until every joint's linearisation passes
+    /// the second Routh-Hurwitz inequality with the margin).
     pub alpha2: Option<T>,
     /// Fixed alpha3, or `None` (chosen from (25)).
     pub alpha3: Option<T>,
@@ -57,12 +61,73 @@ pub struct Design<T: RealField + Copy, D: Dim>
 where
     DefaultAllocator: Allocator<D>,
 {
-    /// Gains satisfying (25) and (26).
+    /// Gains satisfying (25) and (26) whose linearisation is Hurwitz on every joint.
     pub gains: Gains<T, D>,
     /// The zeta used.
     pub zeta: T,
     /// The conditions evaluated for `gains` and `zeta` (all hold).
     pub report: ConditionReport<T>,
+}
+
+/// alpha1 for the first Routh-Hurwitz inequality `gamma1_i > alpha1` on every joint: the
+/// caller's, or `max(2, margin / 2)` when `margin` times it is below the smallest `gamma1`, else
+/// `sqrt(gamma1_min / 2)` (between 1/2 and `gamma1_min` when `gamma1_min > 1/2`).
+fn hurwitz_alpha1<T: RealField + Copy, D: Dim>(
+    gamma1: &OVector<T, D>,
+    fixed: Option<T>,
+    margin: T,
+) -> Result<T, GainError>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    let one = T::one();
+    let half = one / (one + one);
+    let mut joint = 0;
+    let mut g_min = T::zero();
+    for (i, &x) in gamma1.iter().enumerate() {
+        if i == 0 || x < g_min {
+            joint = i;
+            g_min = x;
+        }
+    }
+    let err = GainError::NotHurwitz {
+        joint,
+        condition: Condition::HurwitzGamma1,
+    };
+    let a1 = match fixed {
+        Some(a1) => a1,
+        None if g_min <= half => return Err(err),
+        None => {
+            let default = (one + one).max(margin * half);
+            if default * margin < g_min {
+                default
+            } else {
+                (half * g_min).sqrt()
+            }
+        }
+    };
+    if a1 >= g_min { Err(err) } else { Ok(a1) }
+}
+
+/// The smallest `alpha2 + alpha3` for which the second Routh-Hurwitz inequality
+/// `K (a1 + g2)(g1 - a1) > (g1 + g2)^2 (a1 g2 + 1)`, `K = g1 (a1 + a2 + a3 + g2)`, holds on
+/// every joint (`gamma1_i > alpha1` given), and the joint that needs it.
+fn hurwitz_sum<T: RealField + Copy, D: Dim>(gamma1: &OVector<T, D>, a1: T, g2: T) -> (T, usize)
+where
+    DefaultAllocator: Allocator<D>,
+{
+    let one = T::one();
+    let mut need = T::zero();
+    let mut worst = 0;
+    for (i, &g1) in gamma1.iter().enumerate() {
+        let k_min = (g1 + g2) * (g1 + g2) * (a1 * g2 + one) / ((a1 + g2) * (g1 - a1));
+        let sum_min = k_min / g1 - a1 - g2;
+        if sum_min > need {
+            need = sum_min;
+            worst = i;
+        }
+    }
+    (need, worst)
 }
 
 fn opt<T: RealField + Copy>(v: Option<T>, param: Param) -> Result<Option<T>, GainError> {
@@ -77,18 +142,31 @@ fn opt<T: RealField + Copy>(v: Option<T>, param: Param) -> Result<Option<T>, Gai
 /// condition with the margin; with both fixed, zeta is the geometric mean of the admissible
 /// interval `(1/gamma2, 4 (alpha3 - 1/2) / gamma1^2)`.
 ///
+/// (23)-(26) do not make the loop locally stable, so the designer also makes every joint's
+/// linearisation Hurwitz ([`crate::hurwitz`]): `alpha1 < gamma1_i` for every joint, and
+/// `alpha2 + alpha3` at least `margin` times the smallest sum for which the second Routh-Hurwitz
+/// inequality holds on every joint (`K` grows with it, the right side does not). It raises
+/// `alpha2` when free, else `alpha3`.
+///
 /// # Errors
 /// [`GainError::NonFinite`], [`GainError::OutOfRange`] or [`GainError::DimensionMismatch`]
 /// for bad inputs; [`GainError::Infeasible`] naming the condition that no gains can satisfy
 /// with the values the caller fixed (for example `alpha3 <= 1/2`, or a fixed `alpha3` and
-/// `gamma2` with `4 gamma2 (alpha3 - 1/2) <= gamma1_max^2`).
+/// `gamma2` with `4 gamma2 (alpha3 - 1/2) <= gamma1_max^2`); [`GainError::NotHurwitz`]
+/// naming the joint and the Routh-Hurwitz inequality when no gains make its linearisation
+/// Hurwitz (a `gamma1 <= 1/2`, a fixed `alpha1 >= gamma1`, or fixed `alpha2` and `alpha3`
+/// too small).
 ///
 /// # Example
 /// ```
 /// use satrise_core::{Bounds, DesignSpec, design_gains, nalgebra::Vector2};
 /// let spec = DesignSpec::new(Bounds { m_lower: 0.15, zeta_nd1: 20.0, zeta_nd2: 60.0 });
 /// let d = design_gains(Vector2::new(60.0, 15.0), &spec).unwrap();
-/// assert!(d.report.all_hold());
+/// assert!(d.report.all_hold() && d.report.is_hurwitz());
+///
+/// // A torque bound of 0.4 admits no alpha1 with gamma1 > alpha1 > 1/2.
+/// let err = design_gains(Vector2::new(60.0, 0.4), &spec).unwrap_err();
+/// assert!(err.to_string().contains("joint 1"));
 /// ```
 pub fn design_gains<T: RealField + Copy, D: Dim>(
     gamma1: OVector<T, D>,
@@ -151,10 +229,25 @@ where
     if !(zeta.is_finite() && zeta > T::zero()) {
         return Err(GainError::NonFinite { param: Param::Zeta });
     }
-    let a1 = fixed_a1.unwrap_or_else(|| (two).max(margin * half));
-    let a2 = fixed_a2.unwrap_or(one);
-    let a3 = fixed_a3.unwrap_or_else(|| margin * (half + g_max * g_max * zeta2 / four));
+    let a1 = hurwitz_alpha1(&gamma1, fixed_a1, margin)?;
+    let mut a2 = fixed_a2.unwrap_or(one);
+    let mut a3 = fixed_a3.unwrap_or_else(|| margin * (half + g_max * g_max * zeta2 / four));
     let g2 = fixed_g2.unwrap_or_else(|| margin / zeta2);
+    let (need, worst) = hurwitz_sum(&gamma1, a1, g2);
+    let target = margin * need;
+    if a2 + a3 < target {
+        match (fixed_a2, fixed_a3) {
+            (None, _) => a2 = target - a3,
+            (Some(_), None) => a3 = target - a2,
+            (Some(_), Some(_)) if a2 + a3 > need => {}
+            (Some(_), Some(_)) => {
+                return Err(GainError::NotHurwitz {
+                    joint: worst,
+                    condition: Condition::HurwitzRouth,
+                });
+            }
+        }
+    }
     let beta_rhs = spec.bounds.zeta_nd1 + spec.bounds.zeta_nd2 / a3;
     let beta = fixed_beta.unwrap_or_else(|| {
         if beta_rhs > T::zero() {
@@ -167,6 +260,12 @@ where
     let report = check_conditions(&gains, &spec.bounds, zeta, frac)?;
     if let Some(c) = report.checks.iter().find(|c| !c.holds()) {
         return Err(infeasible(c.condition));
+    }
+    if let Some(c) = report.hurwitz.checks.iter().find(|c| !c.holds()) {
+        return Err(GainError::NotHurwitz {
+            joint: report.hurwitz.joint,
+            condition: c.condition,
+        });
     }
     Ok(Design {
         gains,

@@ -236,6 +236,13 @@ pub enum Condition {
     Gamma2,
     /// `beta gamma1 > zeta_Nd1 + zeta_Nd2 / alpha3` (26).
     Beta,
+    /// `gamma1 > alpha1`: the first Routh-Hurwitz inequality of the linearisation at the
+    /// origin ([`crate::hurwitz`]); not one of the paper's conditions.
+    HurwitzGamma1,
+    /// `K (alpha1 + gamma2)(gamma1 - alpha1) > (gamma1 + gamma2)^2 (alpha1 gamma2 + 1)`,
+    /// `K = gamma1 (alpha1 + alpha2 + alpha3 + gamma2)`: the second Routh-Hurwitz inequality
+    /// ([`crate::hurwitz`]); not one of the paper's conditions.
+    HurwitzRouth,
 }
 
 impl Condition {
@@ -247,6 +254,8 @@ impl Condition {
             Self::Alpha3 => "alpha3 > 1/2 + gamma1^2 zeta^2/4 (25)",
             Self::Gamma2 => "gamma2 > 1/zeta^2 (25)",
             Self::Beta => "beta gamma1 > zeta_Nd1 + zeta_Nd2/alpha3 (26)",
+            Self::HurwitzGamma1 => "gamma1 > alpha1 (Routh-Hurwitz)",
+            Self::HurwitzRouth => "K(a1+g2)(g1-a1) > (g1+g2)^2(a1 g2+1) (R-H)",
         }
     }
 }
@@ -280,6 +289,14 @@ pub enum GainError {
         /// The condition that cannot hold.
         condition: Condition,
     },
+    /// No gains make joint `joint`'s linearisation Hurwitz ([`crate::hurwitz`]) for its
+    /// torque bound `gamma1` with the values the caller fixed: `condition` cannot hold.
+    NotHurwitz {
+        /// The joint (its index in `gamma1`).
+        joint: usize,
+        /// The Routh-Hurwitz inequality that cannot hold.
+        condition: Condition,
+    },
 }
 
 impl fmt::Display for GainError {
@@ -301,6 +318,21 @@ impl fmt::Display for GainError {
                 "no gains satisfy {} with the values fixed by the caller",
                 condition.text()
             ),
+            Self::NotHurwitz { joint, condition } => match condition {
+                Condition::HurwitzGamma1 => write!(
+                    f,
+                    "no gains make the linearisation of joint {joint} Hurwitz: it needs \
+                     gamma1 > alpha1 > 1/2, so that joint's gamma1 must exceed 1/2 and any \
+                     fixed alpha1 must be below it"
+                ),
+                _ => write!(
+                    f,
+                    "no gains make the linearisation of joint {joint} Hurwitz with the values \
+                     fixed by the caller: {} fails; leave alpha2 or alpha3 free (raising \
+                     them raises K)",
+                    condition.text()
+                ),
+            },
         }
     }
 }

@@ -84,6 +84,7 @@ pub mod controller;
 pub mod design;
 pub mod error;
 pub mod gains;
+pub mod hurwitz;
 pub mod law;
 mod lifecycle;
 pub mod math;
@@ -98,6 +99,7 @@ pub use controller::{Mode, SatRise};
 pub use design::{Design, DesignSpec, design_gains};
 pub use error::{Condition, Error, GainError, Input, Param, Signal};
 pub use gains::Gains;
+pub use hurwitz::{HurwitzCheck, hurwitz_check, linearisation};
 pub use law::{Law, Sample, Signals, State};
 
 /// A controller with `N` joints fixed at compile time (no allocation).

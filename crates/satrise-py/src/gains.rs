@@ -157,7 +157,8 @@ impl Gains {
     }
 }
 
-/// One sufficient condition `lhs > rhs` of (25)-(26).
+/// One inequality `lhs > rhs`: a sufficient condition of (25)-(26), or one of the two
+/// Routh-Hurwitz inequalities of the linearisation.
 #[pyclass(module = "satrise._satrise", name = "ConditionCheck", frozen)]
 #[derive(Debug, Clone)]
 pub struct ConditionCheck {
@@ -170,13 +171,16 @@ fn condition_name(c: Condition) -> &'static str {
         Condition::Alpha2 => "alpha2",
         Condition::Alpha3 => "alpha3",
         Condition::Gamma2 => "gamma2",
+        Condition::HurwitzGamma1 => "hurwitz_gamma1",
+        Condition::HurwitzRouth => "hurwitz_routh",
         _ => "beta",
     }
 }
 
 #[pymethods]
 impl ConditionCheck {
-    /// The condition's name: "alpha1", "alpha2", "alpha3", "gamma2" or "beta".
+    /// The condition's name: "alpha1", "alpha2", "alpha3", "gamma2", "beta", or
+    /// "hurwitz_gamma1", "hurwitz_routh" for the Routh-Hurwitz inequalities.
     #[getter]
     fn name(&self) -> &'static str {
         condition_name(self.inner.condition)
@@ -221,7 +225,8 @@ impl ConditionCheck {
     }
 }
 
-/// The outcome of `check_conditions`: the five inequalities of (25)-(26) and lambda (24).
+/// The outcome of `check_conditions`: the five inequalities of (25)-(26), lambda (24), and
+/// the Routh-Hurwitz test of the linearisation at the origin for the worst joint.
 #[pyclass(module = "satrise._satrise", name = "ConditionReport", frozen)]
 #[derive(Debug, Clone)]
 pub struct ConditionReport {
@@ -270,23 +275,59 @@ impl ConditionReport {
     fn uniform_gamma1(&self) -> bool {
         self.inner.uniform_gamma1
     }
-    /// Whether (25) and (26) all hold and lambda > 0.
+    /// Whether (25) and (26) all hold and lambda > 0 (the paper's conditions only).
     #[getter]
     fn all_hold(&self) -> bool {
         self.inner.all_hold()
     }
-    /// The check named `name` ("alpha1", "alpha2", "alpha3", "gamma2", "beta").
+    /// The two Routh-Hurwitz inequalities of the worst joint's linearisation
+    /// ("hurwitz_gamma1": gamma1 > alpha1, "hurwitz_routh"), not implied by (25)-(26).
+    #[getter]
+    fn hurwitz(&self) -> Vec<ConditionCheck> {
+        self.inner
+            .hurwitz
+            .checks
+            .iter()
+            .map(|c| ConditionCheck { inner: *c })
+            .collect()
+    }
+    /// The joint (index in gamma1) whose Routh-Hurwitz test `hurwitz` reports: the one with
+    /// the smallest relative margin.
+    #[getter]
+    fn hurwitz_joint(&self) -> usize {
+        self.inner.hurwitz.joint
+    }
+    /// The worst joint's characteristic polynomial `p^4 + b1 p^3 + b2 p^2 + b3 p + b4` as
+    /// `(b1, b2, b3, b4)`.
+    #[getter]
+    fn hurwitz_coefficients(&self) -> (f64, f64, f64, f64) {
+        let [b1, b2, b3, b4] = self.inner.hurwitz.coefficients;
+        (b1, b2, b3, b4)
+    }
+    /// Whether every joint's linearisation is Hurwitz.
+    #[getter]
+    fn is_hurwitz(&self) -> bool {
+        self.inner.is_hurwitz()
+    }
+    /// Whether (25)-(26) hold and every joint's linearisation is Hurwitz.
+    #[getter]
+    fn all_hold_and_hurwitz(&self) -> bool {
+        self.inner.all_hold_and_hurwitz()
+    }
+    /// The check named `name` ("alpha1", "alpha2", "alpha3", "gamma2", "beta",
+    /// "hurwitz_gamma1", "hurwitz_routh").
     fn __getitem__(&self, py: Python<'_>, name: &str) -> PyResult<ConditionCheck> {
         self.inner
             .checks
             .iter()
+            .chain(&self.inner.hurwitz.checks)
             .find(|c| condition_name(c.condition) == name)
             .map(|c| ConditionCheck { inner: *c })
             .ok_or_else(|| {
                 errors::input(
                     py,
                     format!(
-                        "no condition named {name:?}; expected one of alpha1, alpha2, alpha3, gamma2, beta"
+                        "no condition named {name:?}; expected one of alpha1, alpha2, alpha3, gamma2, beta, hurwitz_gamma1, hurwitz_routh"
                     ),
                 )
             })
@@ -294,13 +335,14 @@ impl ConditionReport {
     pub(crate) fn __repr__(&self) -> String {
         let r = &self.inner;
         let mut s = format!(
-            "ConditionReport(all_hold={}, lambda={:.6}, gamma_a={:.6}, gamma_b={:.6}",
+            "ConditionReport(all_hold={}, is_hurwitz={}, lambda={:.6}, gamma_a={:.6}, gamma_b={:.6}",
             if r.all_hold() { "True" } else { "False" },
+            if r.is_hurwitz() { "True" } else { "False" },
             r.lambda,
             r.gamma_a,
             r.gamma_b
         );
-        for c in &r.checks {
+        for c in r.checks.iter().chain(&r.hurwitz.checks) {
             let _ = write!(
                 s,
                 "\n  {:<46} {:>12.6} > {:<12.6} {}",
@@ -366,7 +408,8 @@ pub fn lyapunov_origin_rate(py: Python<'_>, gains: &Gains, inertia: f64) -> PyRe
     Ok(satrise_sim::lyapunov::origin_rate_of(&gains.inner, inertia))
 }
 
-/// The result of `design_gains`: gains satisfying (25)-(26), the zeta used and the report.
+/// The result of `design_gains`: gains satisfying (25)-(26) whose linearisation is Hurwitz on
+/// every joint, the zeta used and the report.
 #[pyclass(module = "satrise._satrise", name = "Design", frozen)]
 #[derive(Debug, Clone)]
 pub struct Design {
@@ -403,11 +446,13 @@ impl Design {
 }
 
 /// Designs gains for the torque limits `gamma1` (one per joint) that satisfy (25)-(26) with
-/// the safety `margin`; any gain given is kept and checked.
+/// the safety `margin` and make every joint's linearisation Hurwitz; any gain given is kept
+/// and checked.
 ///
 /// # Errors
-/// `GainError` for bad inputs or when no gains satisfy the conditions with the fixed
-/// values; `ShapeError` for a bad `gamma1` shape.
+/// `GainError` for bad inputs, when no gains satisfy the conditions with the fixed values,
+/// or when no gains make a joint's linearisation Hurwitz (the message names the joint and
+/// why); `ShapeError` for a bad `gamma1` shape.
 #[pyfunction]
 #[pyo3(signature = (
     gamma1, *, m_lower, zeta_nd1, zeta_nd2, zeta=None, margin=1.5, gamma_a_fraction=0.5,

@@ -436,6 +436,32 @@ pub fn conditions_table(c: &ConditionReport<f64>, zeta: f64) -> String {
         "    lambda (24) = {:.4}, gamma_a = {:.4}, gamma_b = {:.4}",
         c.lambda, c.gamma_a, c.gamma_b
     );
+    let h = &c.hurwitz;
+    let _ = writeln!(
+        s,
+        "  linearisation at the origin (not implied by (25)-(26)), worst joint {} (gamma1 = {:.4}):",
+        h.joint, h.gamma1
+    );
+    for ch in &h.checks {
+        let _ = writeln!(
+            s,
+            "    {:<46} {:>5}  lhs {:>11.4e} rhs {:>11.4e}",
+            ch.condition.text(),
+            if ch.holds() { "holds" } else { "FAILS" },
+            ch.lhs,
+            ch.rhs
+        );
+    }
+    let _ = writeln!(
+        s,
+        "    Hurwitz: {}{}",
+        yes_no(h.holds()),
+        if h.holds() {
+            ""
+        } else {
+            " (the loop is not locally asymptotically stable, whatever (25)-(26) say)"
+        }
+    );
     if !c.uniform_gamma1 {
         let _ = writeln!(
             s,
@@ -606,10 +632,14 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
         let _ = write!(out, "{}", conditions_table(&r, zeta));
         let _ = write!(out, "{}", origin_rate_line(&g, bounds.m_lower));
         let _ = writeln!(out, "all conditions hold: {}", yes_no(r.all_hold()));
-        return if r.all_hold() {
-            Ok(())
-        } else {
-            Err("some conditions fail".into())
+        let _ = writeln!(out, "linearisation Hurwitz: {}", yes_no(r.is_hurwitz()));
+        return match (r.all_hold(), r.is_hurwitz()) {
+            (true, true) => Ok(()),
+            (false, _) => Err("some conditions fail".into()),
+            (true, false) => Err(format!(
+                "(25)-(26) hold but the linearisation of joint {} is not Hurwitz",
+                r.hurwitz.joint
+            )),
         };
     }
     let spec = DesignSpec {
