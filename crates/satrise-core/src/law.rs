@@ -8,7 +8,7 @@ use nalgebra::{Const, DefaultAllocator, Dim, OMatrix, OVector, RealField};
 
 use crate::error::{Error, Input, Signal};
 use crate::gains::Gains;
-use crate::math::{clamp_unit, sech2_from_tanh, sgn};
+use crate::math::{clamp_unit, sech2_from_tanh, sgn, tanh};
 
 /// Which form of `h` in `v' = Cosh^2(v) h` (15) the controller uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -279,7 +279,7 @@ where
         .zip_zip_apply(sample.qd, sample.q, |e, qd, q| *e = qd - q);
     out.e1_dot
         .zip_zip_apply(sample.qd_dot, sample.q_dot, |e, qd, q| *e = qd - q);
-    out.tanh_e1.zip_apply(&out.e1, |t, e| *t = e.tanh());
+    out.tanh_e1.zip_apply(&out.e1, |t, e| *t = tanh(e));
     // (7): e2 = e1' + a1 Tanh(e1) + s.
     for (((e2, &ed), &t1), &s) in out
         .e2
@@ -293,7 +293,7 @@ where
     if !all_finite(&out.e2) {
         return Err(Error::Overflow { signal: Signal::E2 });
     }
-    out.tanh_e2.zip_apply(&out.e2, |t, e| *t = e.tanh());
+    out.tanh_e2.zip_apply(&out.e2, |t, e| *t = tanh(e));
 
     // The bracket x multiplied by M. Derived: x = a2 Tanh(e2) + (a3 + g2) e2 + a1 Sech2(e1) e2,
     // weighted by G1 before M and unweighted after. Printed: x = a2 Tanh(e2) + (a3 + g2) e2.

@@ -20,7 +20,7 @@
 //! numerical one.
 
 use nalgebra::{DMatrix, DVector, Dyn};
-use satrise_core::math::{ln_cosh, sech2_from_tanh};
+use satrise_core::math::{ln_cosh, sech2_from_tanh, tanh};
 use satrise_core::{Bounds, ConditionReport, Gains, State, check_conditions};
 
 use crate::bounds::NdEvaluator;
@@ -271,18 +271,19 @@ impl<W> LyapunovMonitor<W> {
             let e1dd = at(&r.qdd) - at(qddot);
             let s = at(&state.s);
             let gi = at(g.gamma1());
-            let t1 = e1.tanh();
+            let t1 = tanh(e1);
             let e2 = e1d + a1 * t1 + s;
             let sdot = -gi * e2 + t1 - g2 * s;
             let e2d = e1dd + a1 * sech2_from_tanh(t1) * e1d + sdot;
-            let ri = e2d + a2 * e2.tanh() + a3 * e2;
+            let t2 = tanh(e2);
+            let ri = e2d + a2 * t2 + a3 * e2;
             sum_lc += ln_cosh(e1) + ln_cosh(e2) + 0.5 * e2 * e2;
             s_sq += s * s;
             let nd = at(&self.nd.nd);
             let nd_dot = at(&self.nd.nd_dot);
             boundary += beta * gi * e2.abs() - e2 * nd;
-            integrand += beta * gi * (a2 * e2.tanh().abs() + a3 * e2.abs()) + e2 * nd_dot
-                - (a2 * e2.tanh() + a3 * e2) * nd;
+            integrand += beta * gi * (a2 * t2.abs() + a3 * e2.abs()) + e2 * nd_dot
+                - (a2 * t2 + a3 * e2) * nd;
             if let (Some(x), Some(y), Some(z)) =
                 (self.e1.get_mut(i), self.e2.get_mut(i), self.r.get_mut(i))
             {

@@ -34,6 +34,7 @@ use crate::error::{Error, GainError, Input, Param, Signal};
 use crate::gains::check_gains;
 use crate::law::{all_finite, check_dt, check_vector};
 use crate::lifecycle::Latch;
+use crate::math::tanh;
 
 /// Per-joint proportional and derivative gains `Kp`, `Kd` (each finite and `> 0`), shared by
 /// the PD and computed-torque baselines.
@@ -399,7 +400,7 @@ where
         let out = &mut self.signals;
         tracking_errors(sample, &mut out.e1, &mut out.e1_dot);
         // s tanh(k e / s): tanh of an overflowed argument is +-1, so this term stays finite.
-        let bounded = |y: &mut T, (k, s): (T, T), e: T| *y = s * (k * e / s).tanh();
+        let bounded = |y: &mut T, (k, s): (T, T), e: T| *y = s * tanh(k * e / s);
         for ((y, (&k, &s)), &e) in out
             .proportional
             .iter_mut()

@@ -26,5 +26,5 @@ pub const DEFAULT_FRICTION_SHARPNESS: f64 = 10.0;
 /// ```
 #[inline]
 pub fn smooth_friction(viscous: f64, coulomb: f64, sharpness: f64, qdot: f64) -> f64 {
-    viscous * qdot + coulomb * (sharpness * qdot).tanh()
+    viscous * qdot + coulomb * satrise_core::math::tanh(sharpness * qdot)
 }

@@ -336,7 +336,7 @@ impl Plant for TwoLinkArm {
         let k = self.friction_sharpness;
         // F(v) = fd v + fs tanh(k v): F' = fd + fs k sech^2, F'' = -2 fs k^2 tanh sech^2.
         let friction_rates = |fd: f64, fs: f64, v: f64| {
-            let th = (k * v).tanh();
+            let th = satrise_core::math::tanh(k * v);
             let sech2 = 1.0 - th * th;
             (fd + fs * k * sech2, -2.0 * fs * k * k * th * sech2)
         };
