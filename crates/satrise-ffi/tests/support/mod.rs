@@ -1,0 +1,94 @@
+//! Building the C++ programs of `cpp/` with g++ against the staticlib cargo built for the
+//! tests, under `target/<profile>/satrise-ffi-cpp/` (never in the source tree).
+
+#![allow(clippy::panic, dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// The C++ compiler (`$CXX`, else `g++`), or `None` with a message when there is none.
+pub fn cxx() -> Option<PathBuf> {
+    let cxx = std::env::var_os("CXX").map_or_else(|| PathBuf::from("g++"), PathBuf::from);
+    match Command::new(&cxx).arg("--version").output() {
+        Ok(out) if out.status.success() => Some(cxx),
+        _ => {
+            eprintln!(
+                "SKIPPED: no C++ compiler ({} not found); the C++ example was not built",
+                cxx.display()
+            );
+            None
+        }
+    }
+}
+
+/// `target/<profile>`: the test binary lives in its `deps/`.
+fn profile_dir() -> PathBuf {
+    let exe = std::env::current_exe().unwrap_or_else(|e| panic!("current_exe: {e}"));
+    match exe.parent().and_then(Path::parent) {
+        Some(dir) => dir.to_path_buf(),
+        None => panic!("no profile directory above {}", exe.display()),
+    }
+}
+
+/// The staticlib cargo built (as a dependency of this test) in the same profile.
+pub fn staticlib() -> PathBuf {
+    let lib = profile_dir().join("libsatrise_ffi.a");
+    assert!(
+        lib.is_file(),
+        "{} not found: cargo builds it with the tests (crate-type staticlib)",
+        lib.display()
+    );
+    lib
+}
+
+/// Compiles `cpp/<name>.cpp` into `target/<profile>/satrise-ffi-cpp/<exe_name>`.
+pub fn build(cxx: &Path, name: &str, exe_name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out_dir = profile_dir().join("satrise-ffi-cpp");
+    std::fs::create_dir_all(&out_dir).unwrap_or_else(|e| panic!("{}: {e}", out_dir.display()));
+    let exe = out_dir.join(exe_name);
+    let out = Command::new(cxx)
+        .args([
+            "-std=c++17",
+            "-O2",
+            "-Wall",
+            "-Wextra",
+            "-Wpedantic",
+            "-Werror",
+        ])
+        // No contraction into FMA, so that the C++ side rounds as the Rust side does.
+        .arg("-ffp-contract=off")
+        .arg("-I")
+        .arg(dir.join("include"))
+        .arg("-I")
+        .arg(dir.join("cpp"))
+        .arg(dir.join("cpp").join(format!("{name}.cpp")))
+        .arg(staticlib())
+        .args(["-lpthread", "-ldl", "-lm", "-o"])
+        .arg(&exe)
+        .output()
+        .unwrap_or_else(|e| panic!("running {}: {e}", cxx.display()));
+    assert!(
+        out.status.success(),
+        "compiling {name}.cpp failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    exe
+}
+
+/// Runs `exe` with `args`; its stdout (it must exit 0).
+pub fn run(exe: &Path, args: &[&std::ffi::OsStr]) -> String {
+    let out = Command::new(exe)
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| panic!("running {}: {e}", exe.display()));
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "{} failed ({}):\n{stdout}\n{}",
+        exe.display(),
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    stdout
+}
