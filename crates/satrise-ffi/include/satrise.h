@@ -16,7 +16,7 @@
 /**
  * Capacity in bytes of [`SatriseErrorDetail::message`], including the terminating NUL.
  */
-#define SATRISE_MESSAGE_CAPACITY 128
+#define SATRISE_MESSAGE_CAPACITY 256
 
 /**
  * The largest number of joints of a controller (`n` lies in `1..=SATRISE_MAX_DOF`).
@@ -44,8 +44,7 @@
  * is an error, and [`SatriseErrorDetail`] (where the call takes one) says more.
  *
  * Returned by the library only: a caller never passes one in (functions that take a
- * status, such as [`satrise_status_message`](crate::satrise_status_message), take an
- * `int32_t`).
+ * status, such as `satrise_status_message`, take an `int32_t`).
  */
 enum SatriseStatus
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -132,6 +131,11 @@ enum SatriseStatus
      * The controller storage is not 8-byte aligned.
      */
     SATRISE_STATUS_MISALIGNED = 17,
+    /**
+     * No gains make a joint's linearisation Hurwitz with the values the designer was given
+     * (`which`: the [`SatriseCondition`] that cannot hold, `joint`: the joint).
+     */
+    SATRISE_STATUS_NOT_HURWITZ = 18,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -204,9 +208,19 @@ enum SatriseCondition
      */
     SATRISE_CONDITION_BETA = 4,
     /**
+     * `gamma1 > alpha1`: the first Routh-Hurwitz inequality of the linearisation at the
+     * origin (not one of the paper's conditions).
+     */
+    SATRISE_CONDITION_HURWITZ_GAMMA1 = 5,
+    /**
+     * `K (alpha1 + gamma2)(gamma1 - alpha1) > (gamma1 + gamma2)^2 (alpha1 gamma2 + 1)`,
+     * `K = gamma1 (alpha1 + alpha2 + alpha3 + gamma2)`: the second Routh-Hurwitz inequality.
+     */
+    SATRISE_CONDITION_HURWITZ_ROUTH = 6,
+    /**
      * A condition this version of the C ABI has no code for.
      */
-    SATRISE_CONDITION_OTHER = 5,
+    SATRISE_CONDITION_OTHER = 7,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -479,7 +493,7 @@ typedef struct SatriseGainsF64 {
  *
  * `which` is a [`SatriseArg`], [`SatriseParam`], [`SatriseCondition`] or [`SatriseSignal`]
  * value, as the status's documentation says (`SATRISE_ARG_NONE` otherwise); `expected` and
- * `got` are set for the dimension codes (zero otherwise). `message` is the human-readable
+ * `got` are set for the dimension codes (zero otherwise), `joint` for `NOT_HURWITZ`. `message` is the human-readable
  * text, NUL-terminated ASCII, for example `input q contains a non-finite value (NaN or
  * infinity)`.
  */
@@ -500,6 +514,10 @@ typedef struct SatriseErrorDetail {
      * The dimension (or `law` value) that came.
      */
     size_t got;
+    /**
+     * The joint (index into `gamma1`) of `SATRISE_STATUS_NOT_HURWITZ`, else 0.
+     */
+    size_t joint;
     /**
      * The message, NUL-terminated.
      */
@@ -547,6 +565,38 @@ typedef struct SatriseCheckF64 {
 } SatriseCheckF64;
 
 /**
+ * The Routh-Hurwitz test of the linearisation at the origin for the worst joint (not implied
+ * by (23)-(26); exact for one joint of constant inertia under the derived law, an
+ * indication otherwise).
+ */
+typedef struct SatriseHurwitzCheckF64 {
+    /**
+     * The joint tested (its index in `gamma1`).
+     */
+    size_t joint;
+    /**
+     * That joint's gamma1.
+     */
+    double gamma1;
+    /**
+     * `(b1, b2, b3, b4)` of `p^4 + b1 p^3 + b2 p^2 + b3 p + b4`.
+     */
+    double coefficients[4];
+    /**
+     * `SATRISE_CONDITION_HURWITZ_GAMMA1` and `SATRISE_CONDITION_HURWITZ_ROUTH`.
+     */
+    struct SatriseCheckF64 checks[2];
+    /**
+     * Whether both hold (every eigenvalue has a negative real part).
+     */
+    bool holds;
+    /**
+     * The smallest `lhs / rhs - 1` of the two: positive when the test passes.
+     */
+    double relative_margin;
+} SatriseHurwitzCheckF64;
+
+/**
  * The conditions (23)-(26) evaluated for gains and bounds.
  */
 typedef struct SatriseConditionReportF64 {
@@ -582,6 +632,14 @@ typedef struct SatriseConditionReportF64 {
      * Whether every condition holds and lambda > 0.
      */
     bool all_hold;
+    /**
+     * The Routh-Hurwitz test for the worst joint.
+     */
+    struct SatriseHurwitzCheckF64 hurwitz;
+    /**
+     * `all_hold` and `hurwitz.holds`.
+     */
+    bool all_hold_and_hurwitz;
 } SatriseConditionReportF64;
 
 /**
@@ -730,6 +788,38 @@ typedef struct SatriseCheckF32 {
 } SatriseCheckF32;
 
 /**
+ * The Routh-Hurwitz test of the linearisation at the origin for the worst joint (not implied
+ * by (23)-(26); exact for one joint of constant inertia under the derived law, an
+ * indication otherwise).
+ */
+typedef struct SatriseHurwitzCheckF32 {
+    /**
+     * The joint tested (its index in `gamma1`).
+     */
+    size_t joint;
+    /**
+     * That joint's gamma1.
+     */
+    float gamma1;
+    /**
+     * `(b1, b2, b3, b4)` of `p^4 + b1 p^3 + b2 p^2 + b3 p + b4`.
+     */
+    float coefficients[4];
+    /**
+     * `SATRISE_CONDITION_HURWITZ_GAMMA1` and `SATRISE_CONDITION_HURWITZ_ROUTH`.
+     */
+    struct SatriseCheckF32 checks[2];
+    /**
+     * Whether both hold (every eigenvalue has a negative real part).
+     */
+    bool holds;
+    /**
+     * The smallest `lhs / rhs - 1` of the two: positive when the test passes.
+     */
+    float relative_margin;
+} SatriseHurwitzCheckF32;
+
+/**
  * A report in `f32` (see [`SatriseConditionReportF64`]).
  */
 typedef struct SatriseConditionReportF32 {
@@ -765,6 +855,14 @@ typedef struct SatriseConditionReportF32 {
      * Whether every condition holds and lambda > 0.
      */
     bool all_hold;
+    /**
+     * The Routh-Hurwitz test for the worst joint.
+     */
+    struct SatriseHurwitzCheckF32 hurwitz;
+    /**
+     * `all_hold` and `hurwitz.holds`.
+     */
+    bool all_hold_and_hurwitz;
 } SatriseConditionReportF32;
 
 /**

@@ -4,12 +4,14 @@
 
 use satrise_core::nalgebra::{Const, SMatrix, SVector};
 use satrise_core::{
-    Bounds, ConditionReport, DesignSpec, Error, GainError, Gains, Law, Mode, SSatRise, Sample,
-    SatRise, check_conditions, design_gains,
+    Bounds, Check, ConditionReport, DesignSpec, Error, GainError, Gains, Law, Mode, SSatRise,
+    Sample, SatRise, check_conditions, design_gains,
 };
 
 use crate::status::{FfiError, SatriseArg, SatriseParam, condition};
-use crate::types::{Real, SATRISE_CHECKS, SATRISE_MAX_DOF, SatriseF32, SatriseF64, SatriseMode};
+use crate::types::{
+    CheckTuple, Real, SATRISE_CHECKS, SATRISE_MAX_DOF, SatriseF32, SatriseF64, SatriseMode,
+};
 
 /// A controller of one of the supported sizes.
 #[derive(Debug, Clone)]
@@ -93,6 +95,7 @@ impl_from!(1 => N1, 2 => N2, 3 => N3, 4 => N4, 5 => N5, 6 => N6, 7 => N7);
 pub(crate) struct Handle<T: Real> {
     magic: u64,
     /// Allocated by `create` (only such handles may be destroyed).
+    #[cfg_attr(not(feature = "alloc"), allow(dead_code))]
     heap: bool,
     ctrl: AnyN<T>,
     /// The error latched at the boundary (any refused update, including the ones the core
@@ -233,19 +236,42 @@ fn c_gains<T: Real, const N: usize>(g: &Gains<T, Const<N>>) -> T::CGains {
     )
 }
 
+/// The C tuples of core checks (a shorter C array keeps the first ones).
+fn c_checks<T: Real, const K: usize>(src: &[Check<T>]) -> [CheckTuple<T>; K] {
+    let filler = (crate::SatriseCondition::Other, T::zero(), T::zero(), false);
+    let mut out = [filler; K];
+    for (dst, c) in out.iter_mut().zip(src.iter()) {
+        *dst = (condition(c.condition), c.lhs, c.rhs, c.holds());
+    }
+    out
+}
+
 /// The C struct of a core report.
 fn c_report<T: Real>(r: &ConditionReport<T>) -> T::CReport {
-    let filler = (crate::SatriseCondition::Other, T::zero(), T::zero(), false);
-    let mut checks = [filler; SATRISE_CHECKS];
-    for (dst, src) in checks.iter_mut().zip(r.checks.iter()) {
-        *dst = (condition(src.condition), src.lhs, src.rhs, src.holds());
-    }
+    let h = &r.hurwitz;
     T::make_report(
-        checks,
+        c_checks::<T, SATRISE_CHECKS>(&r.checks),
         [r.lambda, r.gamma_a, r.gamma_b, r.gamma1_min, r.gamma1_max],
-        r.uniform_gamma1,
-        r.all_hold(),
+        [r.uniform_gamma1, r.all_hold(), r.all_hold_and_hurwitz()],
+        (
+            h.joint,
+            h.gamma1,
+            h.coefficients,
+            c_checks::<T, 2>(&h.checks),
+            h.holds(),
+            h.relative_margin(),
+        ),
     )
+}
+
+/// Does not compile unless the C report holds every check of the core's report (the core
+/// adding one must extend the ABI, not be cut off silently).
+#[allow(dead_code)]
+fn c_report_holds_every_core_check<T: Real>(
+    r: &ConditionReport<T>,
+) -> [&[Check<T>; SATRISE_CHECKS]; 1] {
+    let _: &[Check<T>; 2] = &r.hurwitz.checks;
+    [&r.checks]
 }
 
 fn core_bounds<T: Real>(b: &T::CBounds) -> Bounds<T> {
@@ -304,6 +330,7 @@ impl<T: Real> Handle<T> {
     }
 
     /// Whether `create` allocated it.
+    #[cfg(feature = "alloc")]
     pub(crate) fn on_heap(&self) -> bool {
         self.heap
     }

@@ -81,8 +81,8 @@ pub use types::{
     SATRISE_CHECKS, SATRISE_F32_WORDS, SATRISE_F64_WORDS, SATRISE_MAX_DOF, SatriseBoundsF32,
     SatriseBoundsF64, SatriseCheckF32, SatriseCheckF64, SatriseConditionReportF32,
     SatriseConditionReportF64, SatriseDesignF32, SatriseDesignF64, SatriseDesignSpecF32,
-    SatriseDesignSpecF64, SatriseF32, SatriseF64, SatriseGainsF32, SatriseGainsF64, SatriseLaw,
-    SatriseMode,
+    SatriseDesignSpecF64, SatriseF32, SatriseF64, SatriseGainsF32, SatriseGainsF64,
+    SatriseHurwitzCheckF32, SatriseHurwitzCheckF64, SatriseLaw, SatriseMode,
 };
 
 /// Runs `f`, turning a panic into [`status::FfiError::Panic`] where `std` can catch it.

@@ -7,14 +7,13 @@ use core::fmt::{self, Write as _};
 use satrise_core::{Condition, Error, GainError, Input, Param, Signal};
 
 /// Capacity in bytes of [`SatriseErrorDetail::message`], including the terminating NUL.
-pub const SATRISE_MESSAGE_CAPACITY: usize = 128;
+pub const SATRISE_MESSAGE_CAPACITY: usize = 256;
 
 /// The result of every fallible call. `SATRISE_STATUS_OK` (0) is success; every other value
 /// is an error, and [`SatriseErrorDetail`] (where the call takes one) says more.
 ///
 /// Returned by the library only: a caller never passes one in (functions that take a
-/// status, such as [`satrise_status_message`](crate::satrise_status_message), take an
-/// `int32_t`).
+/// status, such as `satrise_status_message`, take an `int32_t`).
 #[repr(i32)]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum SatriseStatus {
@@ -62,6 +61,9 @@ pub enum SatriseStatus {
     Unknown = 16,
     /// The controller storage is not 8-byte aligned.
     Misaligned = 17,
+    /// No gains make a joint's linearisation Hurwitz with the values the designer was given
+    /// (`which`: the [`SatriseCondition`] that cannot hold, `joint`: the joint).
+    NotHurwitz = 18,
 }
 
 /// Which argument of a call an error is about (`SatriseErrorDetail::which` for
@@ -152,8 +154,14 @@ pub enum SatriseCondition {
     Gamma2 = 3,
     /// `beta gamma1 > zeta_Nd1 + zeta_Nd2 / alpha3` (26).
     Beta = 4,
+    /// `gamma1 > alpha1`: the first Routh-Hurwitz inequality of the linearisation at the
+    /// origin (not one of the paper's conditions).
+    HurwitzGamma1 = 5,
+    /// `K (alpha1 + gamma2)(gamma1 - alpha1) > (gamma1 + gamma2)^2 (alpha1 gamma2 + 1)`,
+    /// `K = gamma1 (alpha1 + alpha2 + alpha3 + gamma2)`: the second Routh-Hurwitz inequality.
+    HurwitzRouth = 6,
     /// A condition this version of the C ABI has no code for.
-    Other = 5,
+    Other = 7,
 }
 
 /// An intermediate signal (`which` for `SATRISE_STATUS_OVERFLOW`).
@@ -175,7 +183,7 @@ pub enum SatriseSignal {
 ///
 /// `which` is a [`SatriseArg`], [`SatriseParam`], [`SatriseCondition`] or [`SatriseSignal`]
 /// value, as the status's documentation says (`SATRISE_ARG_NONE` otherwise); `expected` and
-/// `got` are set for the dimension codes (zero otherwise). `message` is the human-readable
+/// `got` are set for the dimension codes (zero otherwise), `joint` for `NOT_HURWITZ`. `message` is the human-readable
 /// text, NUL-terminated ASCII, for example `input q contains a non-finite value (NaN or
 /// infinity)`.
 #[repr(C)]
@@ -189,6 +197,8 @@ pub struct SatriseErrorDetail {
     pub expected: usize,
     /// The dimension (or `law` value) that came.
     pub got: usize,
+    /// The joint (index into `gamma1`) of `SATRISE_STATUS_NOT_HURWITZ`, else 0.
+    pub joint: usize,
     /// The message, NUL-terminated.
     pub message: [c_char; SATRISE_MESSAGE_CAPACITY],
 }
@@ -210,7 +220,8 @@ pub(crate) enum FfiError {
     BadLaw(u32),
     /// Storage that holds no controller of this precision.
     NotInitialized,
-    /// A caught panic.
+    /// A caught panic (only `std` can catch one).
+    #[cfg_attr(not(feature = "std"), allow(dead_code))]
     Panic,
     /// Controller storage that is not 8-byte aligned.
     Misaligned,
@@ -256,6 +267,8 @@ pub(crate) const fn condition(c: Condition) -> SatriseCondition {
         Condition::Alpha3 => SatriseCondition::Alpha3,
         Condition::Gamma2 => SatriseCondition::Gamma2,
         Condition::Beta => SatriseCondition::Beta,
+        Condition::HurwitzGamma1 => SatriseCondition::HurwitzGamma1,
+        Condition::HurwitzRouth => SatriseCondition::HurwitzRouth,
         _ => SatriseCondition::Other,
     }
 }
@@ -290,6 +303,7 @@ impl FfiError {
                 GainError::OutOfRange { .. } => SatriseStatus::GainOutOfRange,
                 GainError::DimensionMismatch { .. } => SatriseStatus::GainDimension,
                 GainError::Infeasible { .. } => SatriseStatus::Infeasible,
+                GainError::NotHurwitz { .. } => SatriseStatus::NotHurwitz,
                 _ => SatriseStatus::Unknown,
             },
             Self::GainDof { .. } => SatriseStatus::GainDimension,
@@ -297,6 +311,14 @@ impl FfiError {
             Self::NotInitialized => SatriseStatus::NotInitialized,
             Self::Panic => SatriseStatus::Panic,
             Self::Misaligned => SatriseStatus::Misaligned,
+        }
+    }
+
+    /// The joint of the detail.
+    const fn joint(&self) -> usize {
+        match *self {
+            Self::Gain(GainError::NotHurwitz { joint, .. }) => joint,
+            _ => 0,
         }
     }
 
@@ -327,7 +349,8 @@ impl FfiError {
                     expected,
                     got,
                 } => (param(p) as u32, expected, got),
-                GainError::Infeasible { condition: c } => (condition(c) as u32, 0, 0),
+                GainError::Infeasible { condition: c }
+                | GainError::NotHurwitz { condition: c, .. } => (condition(c) as u32, 0, 0),
                 _ => (none, 0, 0),
             },
             Self::GainDof { param: p, got } => (p as u32, crate::SATRISE_MAX_DOF, got),
@@ -345,6 +368,7 @@ impl FfiError {
             which,
             expected,
             got,
+            joint: self.joint(),
             message: [0; SATRISE_MESSAGE_CAPACITY],
         };
         let mut w = MessageWriter {
@@ -449,6 +473,7 @@ pub(crate) fn status_text(status: i32) -> &'static CStr {
         15 => c"a panic was caught at the C boundary",
         16 => c"an error without a code in this version",
         17 => c"controller storage is not 8-byte aligned",
+        18 => c"no gains make a joint's linearisation Hurwitz with the values fixed",
         _ => c"not a satrise status code",
     }
 }
@@ -471,6 +496,7 @@ pub(crate) fn ok_detail() -> SatriseErrorDetail {
         which: SatriseArg::None as u32,
         expected: 0,
         got: 0,
+        joint: 0,
         message: [0; SATRISE_MESSAGE_CAPACITY],
     }
 }

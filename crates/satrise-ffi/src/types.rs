@@ -169,6 +169,26 @@ pub struct SatriseCheckF32 {
     pub holds: bool,
 }
 
+/// The Routh-Hurwitz test of the linearisation at the origin for the worst joint (not implied
+/// by (23)-(26); exact for one joint of constant inertia under the derived law, an
+/// indication otherwise).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SatriseHurwitzCheckF64 {
+    /// The joint tested (its index in `gamma1`).
+    pub joint: usize,
+    /// That joint's gamma1.
+    pub gamma1: f64,
+    /// `(b1, b2, b3, b4)` of `p^4 + b1 p^3 + b2 p^2 + b3 p + b4`.
+    pub coefficients: [f64; 4],
+    /// `SATRISE_CONDITION_HURWITZ_GAMMA1` and `SATRISE_CONDITION_HURWITZ_ROUTH`.
+    pub checks: [SatriseCheckF64; 2],
+    /// Whether both hold (every eigenvalue has a negative real part).
+    pub holds: bool,
+    /// The smallest `lhs / rhs - 1` of the two: positive when the test passes.
+    pub relative_margin: f64,
+}
+
 /// The conditions (23)-(26) evaluated for gains and bounds.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -189,6 +209,30 @@ pub struct SatriseConditionReportF64 {
     pub uniform_gamma1: bool,
     /// Whether every condition holds and lambda > 0.
     pub all_hold: bool,
+    /// The Routh-Hurwitz test for the worst joint.
+    pub hurwitz: SatriseHurwitzCheckF64,
+    /// `all_hold` and `hurwitz.holds`.
+    pub all_hold_and_hurwitz: bool,
+}
+
+/// The Routh-Hurwitz test of the linearisation at the origin for the worst joint (not implied
+/// by (23)-(26); exact for one joint of constant inertia under the derived law, an
+/// indication otherwise).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SatriseHurwitzCheckF32 {
+    /// The joint tested (its index in `gamma1`).
+    pub joint: usize,
+    /// That joint's gamma1.
+    pub gamma1: f32,
+    /// `(b1, b2, b3, b4)` of `p^4 + b1 p^3 + b2 p^2 + b3 p + b4`.
+    pub coefficients: [f32; 4],
+    /// `SATRISE_CONDITION_HURWITZ_GAMMA1` and `SATRISE_CONDITION_HURWITZ_ROUTH`.
+    pub checks: [SatriseCheckF32; 2],
+    /// Whether both hold (every eigenvalue has a negative real part).
+    pub holds: bool,
+    /// The smallest `lhs / rhs - 1` of the two: positive when the test passes.
+    pub relative_margin: f32,
 }
 
 /// A report in `f32` (see [`SatriseConditionReportF64`]).
@@ -211,6 +255,10 @@ pub struct SatriseConditionReportF32 {
     pub uniform_gamma1: bool,
     /// Whether every condition holds and lambda > 0.
     pub all_hold: bool,
+    /// The Routh-Hurwitz test for the worst joint.
+    pub hurwitz: SatriseHurwitzCheckF32,
+    /// `all_hold` and `hurwitz.holds`.
+    pub all_hold_and_hurwitz: bool,
 }
 
 /// What the designer is given besides the torque limits. A zero-initialised spec with its
@@ -289,6 +337,12 @@ pub struct SatriseDesignF32 {
     pub report: SatriseConditionReportF32,
 }
 
+/// `(condition, lhs, rhs, holds)` of one check.
+pub(crate) type CheckTuple<T> = (crate::SatriseCondition, T, T, bool);
+
+/// `(joint, gamma1, coefficients, checks, holds, relative_margin)` of a Hurwitz check.
+pub(crate) type HurwitzTuple<T> = (usize, T, [T; 4], [CheckTuple<T>; 2], bool, T);
+
 /// The scalar types of the ABI and their C structs.
 pub(crate) trait Real: RealField + Copy {
     /// The controller storage.
@@ -324,10 +378,10 @@ pub(crate) trait Real: RealField + Copy {
     fn spec_fields(s: &Self::CSpec) -> (Self::CBounds, [Self; 8]);
     /// Builds a C report.
     fn make_report(
-        checks: [(crate::SatriseCondition, Self, Self, bool); SATRISE_CHECKS],
+        checks: [CheckTuple<Self>; SATRISE_CHECKS],
         scalars: [Self; 5],
-        uniform_gamma1: bool,
-        all_hold: bool,
+        flags: [bool; 3],
+        hurwitz: HurwitzTuple<Self>,
     ) -> Self::CReport;
     /// Builds a C design.
     fn make_design(gains: Self::CGains, zeta: Self, report: Self::CReport) -> Self::CDesign;
@@ -335,7 +389,7 @@ pub(crate) trait Real: RealField + Copy {
 
 macro_rules! impl_real {
     ($t:ty, $storage:ty, $gains:ident, $bounds:ident, $spec:ident, $check:ident,
-     $report:ident, $design:ident, $magic:expr) => {
+     $report:ident, $hurwitz:ident, $design:ident, $magic:expr) => {
         impl Real for $t {
             type Storage = $storage;
             type CGains = $gains;
@@ -392,18 +446,19 @@ macro_rules! impl_real {
                 )
             }
             fn make_report(
-                checks: [(crate::SatriseCondition, $t, $t, bool); SATRISE_CHECKS],
+                checks: [CheckTuple<$t>; SATRISE_CHECKS],
                 [lambda, gamma_a, gamma_b, gamma1_min, gamma1_max]: [$t; 5],
-                uniform_gamma1: bool,
-                all_hold: bool,
+                [uniform_gamma1, all_hold, all_hold_and_hurwitz]: [bool; 3],
+                (joint, gamma1, coefficients, h_checks, holds, relative_margin): HurwitzTuple<$t>,
             ) -> $report {
+                let check = |(condition, lhs, rhs, holds): CheckTuple<$t>| $check {
+                    condition,
+                    lhs,
+                    rhs,
+                    holds,
+                };
                 $report {
-                    checks: checks.map(|(condition, lhs, rhs, holds)| $check {
-                        condition,
-                        lhs,
-                        rhs,
-                        holds,
-                    }),
+                    checks: checks.map(check),
                     lambda,
                     gamma_a,
                     gamma_b,
@@ -411,6 +466,15 @@ macro_rules! impl_real {
                     gamma1_max,
                     uniform_gamma1,
                     all_hold,
+                    hurwitz: $hurwitz {
+                        joint,
+                        gamma1,
+                        coefficients,
+                        checks: h_checks.map(check),
+                        holds,
+                        relative_margin,
+                    },
+                    all_hold_and_hurwitz,
                 }
             }
             fn make_design(gains: $gains, zeta: $t, report: $report) -> $design {
@@ -432,6 +496,7 @@ impl_real!(
     SatriseDesignSpecF64,
     SatriseCheckF64,
     SatriseConditionReportF64,
+    SatriseHurwitzCheckF64,
     SatriseDesignF64,
     0x5341_5452_4953_4564 // "SATRISEd"
 );
@@ -443,6 +508,7 @@ impl_real!(
     SatriseDesignSpecF32,
     SatriseCheckF32,
     SatriseConditionReportF32,
+    SatriseHurwitzCheckF32,
     SatriseDesignF32,
     0x5341_5452_4953_4566 // "SATRISEf"
 );

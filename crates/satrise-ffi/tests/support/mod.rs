@@ -6,6 +6,38 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+/// The header cbindgen generates from the crate's source now.
+pub fn generated_header() -> Vec<u8> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let config = cbindgen::Config::from_file(dir.join("cbindgen.toml"))
+        .unwrap_or_else(|e| panic!("cbindgen.toml: {e}"));
+    let bindings = cbindgen::Builder::new()
+        .with_crate(dir)
+        .with_config(config)
+        .generate()
+        .unwrap_or_else(|e| panic!("cbindgen: {e}"));
+    let mut generated = Vec::new();
+    bindings.write(&mut generated);
+    generated
+}
+
+/// `include/satrise.h`.
+pub fn header_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("include/satrise.h")
+}
+
+/// Panics unless the committed header is the generated one (C++ compiled against a stale
+/// header would disagree with the library on struct layouts).
+pub fn assert_header_current() {
+    let committed = std::fs::read(header_path()).unwrap_or_default();
+    assert!(
+        committed == generated_header(),
+        "{} differs from what cbindgen generates; regenerate it with \
+         SATRISE_BLESS_HEADER=1 cargo test -p satrise-ffi --test header_matches_cbindgen",
+        header_path().display()
+    );
+}
+
 /// The C++ compiler (`$CXX`, else `g++`), or `None` with a message when there is none.
 pub fn cxx() -> Option<PathBuf> {
     let cxx = std::env::var_os("CXX").map_or_else(|| PathBuf::from("g++"), PathBuf::from);
@@ -43,6 +75,7 @@ pub fn staticlib() -> PathBuf {
 
 /// Compiles `cpp/<name>.cpp` into `target/<profile>/satrise-ffi-cpp/<exe_name>`.
 pub fn build(cxx: &Path, name: &str, exe_name: &str) -> PathBuf {
+    assert_header_current();
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
     let out_dir = profile_dir().join("satrise-ffi-cpp");
     std::fs::create_dir_all(&out_dir).unwrap_or_else(|e| panic!("{}: {e}", out_dir.display()));
