@@ -24,8 +24,11 @@ if [ ! -f "$stamp" ] || ! cmp -s "$reqs" "$stamp"; then
 fi
 export SATRISE_PYTHON="$py"
 
-echo "== cargo test (workspace: unit, integration, doc tests)"
-cargo test --workspace
+echo "== system BLAS/LAPACK for the sdp feature (Debian packages, if missing)"
+bash "$root/scripts/sdp-deps.sh"
+
+echo "== cargo test (workspace: unit, integration, doc tests; the SDP certificate included)"
+cargo test --workspace --features satrise-sim/sdp
 
 echo "== cargo test --benches (every criterion bench runs once, so benches cannot rot)"
 cargo test --benches --workspace

@@ -100,6 +100,10 @@ pub struct GainsArgs {
     /// Only check the given gains (all of alpha1..beta required) instead of designing.
     #[arg(long)]
     pub check: bool,
+    /// Design for the largest certified decay rate of the SDP certificate (feature `sdp`):
+    /// a search over zeta, alpha1 and alpha2 (those not given).
+    #[arg(long)]
+    pub max_decay: bool,
     /// Designer margin (> 1).
     #[arg(long, default_value_t = 1.5)]
     pub margin: f64,
@@ -631,6 +635,7 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
         let r = check_conditions(&g, &bounds, zeta, 0.5).map_err(|e| e.to_string())?;
         let _ = write!(out, "{}", conditions_table(&r, zeta));
         let _ = write!(out, "{}", origin_rate_line(&g, bounds.m_lower));
+        let _ = write!(out, "{}", certificate_lines(&g));
         let _ = writeln!(out, "all conditions hold: {}", yes_no(r.all_hold()));
         let _ = writeln!(out, "linearisation Hurwitz: {}", yes_no(r.is_hurwitz()));
         return match (r.all_hold(), r.is_hurwitz()) {
@@ -652,7 +657,11 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
         beta: a.beta,
         ..DesignSpec::new(bounds)
     };
-    let d = design_gains(gamma1, &spec).map_err(|e| e.to_string())?;
+    let d = if a.max_decay {
+        max_decay_design(&gamma1, &spec, out)?
+    } else {
+        design_gains(gamma1, &spec).map_err(|e| e.to_string())?
+    };
     let g = &d.gains;
     let _ = writeln!(
         out,
@@ -666,7 +675,57 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
     );
     let _ = write!(out, "{}", conditions_table(&d.report, d.zeta));
     let _ = write!(out, "{}", origin_rate_line(g, bounds.m_lower));
+    let _ = write!(out, "{}", certificate_lines(g));
     Ok(())
+}
+
+/// `gains --max-decay`: the designer mode of `satrise_sim::certificate::design_max_decay`.
+#[cfg(feature = "sdp")]
+fn max_decay_design(
+    gamma1: &DVector<f64>,
+    spec: &DesignSpec<f64>,
+    out: &mut dyn Write,
+) -> Result<satrise_core::Design<f64, Dyn>, String> {
+    let c = crate::certificate::design_max_decay(gamma1, spec)?;
+    let _ = writeln!(
+        out,
+        "largest certified decay rate found: sigma = {:.4e} /s",
+        c.sigma
+    );
+    Ok(c.design)
+}
+
+/// Without the `sdp` feature there is no certificate to maximise.
+#[cfg(not(feature = "sdp"))]
+fn max_decay_design(
+    _: &DVector<f64>,
+    _: &DesignSpec<f64>,
+    _: &mut dyn Write,
+) -> Result<satrise_core::Design<f64, Dyn>, String> {
+    Err("--max-decay needs satrise built with the `sdp` feature".into())
+}
+
+/// The SDP certificate of each joint (`satrise_sim::certificate`), one line each.
+#[cfg(feature = "sdp")]
+fn certificate_lines(g: &Gains<f64, Dyn>) -> String {
+    let mut s = String::from("certificate V_c = z'Xz + kappa P (SDP, per joint):\n");
+    for (i, c) in crate::certificate::certify_gains(g).iter().enumerate() {
+        let _ = match c {
+            Ok(c) => writeln!(
+                s,
+                "  joint {i}: certified decay rate sigma = {:.4e} /s (structure-free supremum {:.4e} /s)",
+                c.sigma, c.sigma_unstructured
+            ),
+            Err(e) => writeln!(s, "  joint {i}: {e}"),
+        };
+    }
+    s
+}
+
+/// Without the `sdp` feature there is no solver for the certificate.
+#[cfg(not(feature = "sdp"))]
+fn certificate_lines(_: &Gains<f64, Dyn>) -> String {
+    "certificate V_c: not computed (build with the `sdp` feature)\n".into()
 }
 
 /// The local analysis of `V_L` (`satrise_sim::lyapunov`) for gains at inertia `m_lower`.

@@ -12,7 +12,8 @@
 //! * [`plot`]: a dependency-free SVG line-plot writer.
 //! * [`linalg`]: an in-place Cholesky solve used by the plants' forward dynamics.
 //! * [`monitor`]: `V_L` (31) and `P` (29) along a run; [`lyapunov`]: whether `V_L` can
-//!   decrease near the origin at all for given gains.
+//!   decrease near the origin at all for given gains; `certificate` (feature `sdp`): a
+//!   Lyapunov certificate per joint by semidefinite programming, with its decay rate.
 //! * [`simulate`]: the closed loop's API (options, errors, the work and storage [`Budget`],
 //!   [`simulate::RunControl`] for progress and cancellation); the loop itself is generic over
 //!   the dimension and runs on fixed-size vectors for n = 1..=7 (see [`dim_plant`]), with
@@ -22,6 +23,8 @@
 
 pub mod any_plant;
 pub mod bounds;
+#[cfg(feature = "sdp")]
+pub mod certificate;
 pub mod cli;
 pub mod compare;
 pub mod controllers;
