@@ -53,11 +53,161 @@ pub fn tanh<T: RealField + Copy>(x: T) -> T {
         let q = ((z + c(1.128_116_784_916_329_3e2)) * z + c(2.235_488_390_601_004_5e3)) * z
             + c(4.844_063_053_251_255e3);
         x + x * z * (p / q)
+    } else if a > c(22.0) {
+        // tanh rounds to +-1 beyond 19.06 (f64) and 9.01 (f32): skip the exp.
+        if x < T::zero() { -T::one() } else { T::one() }
     } else {
         let e = (a + a).exp();
         let t = T::one() - c(2.0) / (e + T::one());
         if x < T::zero() { -t } else { t }
     }
+}
+
+/// `(sin x, cos x)` in f64, each within 1 ulp of glibc's (measured by
+/// `tests/fast_trig_accuracy.rs`), about twice as fast as glibc's `sin` plus `cos` and the same
+/// arithmetic on every target. The plants, trajectories and disturbances of the simulator call
+/// it several times per RK4 stage.
+///
+/// Why not the platform's: glibc's `sincos` is accurate but general (it handles every range
+/// with one code path of checks); the `libm` crate is slower still. This is fdlibm's method
+/// (Sun Microsystems, freely redistributable): Cody-Waite reduction by `pi/2` in three 33-bit
+/// parts for `|x| < 2^19 pi/2`, then the degree-13 and degree-14 kernels on `[-pi/4, pi/4]`
+/// with the reduction's tail as a correction. Larger `|x|` (and NaN, infinity) go to the
+/// platform's `sin`/`cos`.
+#[inline]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    match reduce_pi_2(x) {
+        Some((n, y0, y1)) => {
+            let (s, c) = (kernel_sin(y0, y1), kernel_cos(y0, y1));
+            match n & 3 {
+                0 => (s, c),
+                1 => (c, -s),
+                2 => (-s, -c),
+                _ => (-c, s),
+            }
+        }
+        None => (libm_sin(x), libm_cos(x)),
+    }
+}
+
+/// `sin x` in f64, as the first half of [`sin_cos`] (same accuracy and method).
+#[inline]
+pub fn sin(x: f64) -> f64 {
+    match reduce_pi_2(x) {
+        Some((n, y0, y1)) => match n & 3 {
+            0 => kernel_sin(y0, y1),
+            1 => kernel_cos(y0, y1),
+            2 => -kernel_sin(y0, y1),
+            _ => -kernel_cos(y0, y1),
+        },
+        None => libm_sin(x),
+    }
+}
+
+/// `cos x` in f64, as the second half of [`sin_cos`] (same accuracy and method).
+#[inline]
+pub fn cos(x: f64) -> f64 {
+    match reduce_pi_2(x) {
+        Some((n, y0, y1)) => match n & 3 {
+            0 => kernel_cos(y0, y1),
+            1 => -kernel_sin(y0, y1),
+            2 => -kernel_cos(y0, y1),
+            _ => kernel_sin(y0, y1),
+        },
+        None => libm_cos(x),
+    }
+}
+
+/// The platform's `sin` for what [`reduce_pi_2`] does not take (through nalgebra's
+/// `RealField`, i.e. std's or the `libm` crate's).
+fn libm_sin(x: f64) -> f64 {
+    <f64 as nalgebra::ComplexField>::sin(x)
+}
+
+/// The platform's `cos`, as [`libm_sin`].
+fn libm_cos(x: f64) -> f64 {
+    <f64 as nalgebra::ComplexField>::cos(x)
+}
+
+/// `x = n pi/2 + y0 + y1` with `|y0 + y1| <= pi/4` (about) and `y1` the tail of `y0`, for
+/// `|x| < 2^19 pi/2`; `None` beyond (and for NaN or infinity). fdlibm's `__ieee754_rem_pio2`,
+/// medium range: `pi/2` in 33-bit pieces so that `n * piece` is exact, with a second and third
+/// piece only when the first subtraction cancels many bits.
+#[inline]
+#[allow(clippy::cast_possible_truncation, clippy::cast_possible_wrap)]
+fn reduce_pi_2(x: f64) -> Option<(i64, f64, f64)> {
+    const INV_PIO2: f64 = core::f64::consts::FRAC_2_PI;
+    const PIO2_1: f64 = 1.570_796_326_734_125_6; // first 33 bits of pi/2
+    const PIO2_1T: f64 = 6.077_100_506_506_192e-11; // pi/2 - PIO2_1
+    const PIO2_2: f64 = 6.077_100_506_303_966e-11; // second 33 bits
+    const PIO2_2T: f64 = 2.022_266_248_795_950_6e-21; // pi/2 - (PIO2_1 + PIO2_2)
+    const PIO2_3: f64 = 2.022_266_248_711_166_5e-21; // third 33 bits
+    const PIO2_3T: f64 = 8.478_427_660_368_9e-32; // pi/2 - (PIO2_1 + PIO2_2 + PIO2_3)
+    const TO_INT: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52: adding it rounds to an integer
+    let exponent = |v: f64| ((v.to_bits() >> 52) & 0x7ff) as i64;
+    let a = x.abs();
+    if a <= core::f64::consts::FRAC_PI_4 {
+        return Some((0, x, 0.0));
+    }
+    if a.is_nan() || a >= 823_549.656_552_734_4 {
+        return None;
+    }
+    let f = (x * INV_PIO2 + TO_INT) - TO_INT;
+    let n = f as i64;
+    let mut r = x - f * PIO2_1;
+    let mut w = f * PIO2_1T;
+    let mut y0 = r - w;
+    let j = exponent(x);
+    if j - exponent(y0) > 16 {
+        // Cancellation: a second piece, good to 118 bits.
+        let t = r;
+        w = f * PIO2_2;
+        r = t - w;
+        w = f * PIO2_2T - ((t - r) - w);
+        y0 = r - w;
+        if j - exponent(y0) > 49 {
+            // A third, good to 151 bits.
+            let t = r;
+            w = f * PIO2_3;
+            r = t - w;
+            w = f * PIO2_3T - ((t - r) - w);
+            y0 = r - w;
+        }
+    }
+    let y1 = (r - y0) - w;
+    Some((n, y0, y1))
+}
+
+/// `sin(x + y)` for `|x| <= pi/4`, `y` the tail of `x` (fdlibm's `__kernel_sin`).
+#[inline]
+fn kernel_sin(x: f64, y: f64) -> f64 {
+    const S1: f64 = -1.666_666_666_666_663_2e-1;
+    const S2: f64 = 8.333_333_333_322_49e-3;
+    const S3: f64 = -1.984_126_982_985_795e-4;
+    const S4: f64 = 2.755_731_370_707_006_8e-6;
+    const S5: f64 = -2.505_076_025_340_686_3e-8;
+    const S6: f64 = 1.589_690_995_211_55e-10;
+    let z = x * x;
+    let v = z * x;
+    let r = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+    x - ((z * (0.5 * y - v * r) - y) - v * S1)
+}
+
+/// `cos(x + y)` for `|x| <= pi/4`, `y` the tail of `x` (fdlibm's `__kernel_cos`, in the form
+/// of its 2009 revision that needs no case split).
+#[inline]
+fn kernel_cos(x: f64, y: f64) -> f64 {
+    const C1: f64 = 4.166_666_666_666_66e-2;
+    const C2: f64 = -1.388_888_888_887_411e-3;
+    const C3: f64 = 2.480_158_728_947_673e-5;
+    const C4: f64 = -2.755_731_435_139_066_3e-7;
+    const C5: f64 = 2.087_572_321_298_175e-9;
+    const C6: f64 = -1.135_964_755_778_819_5e-11;
+    let z = x * x;
+    let r = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    w + (((1.0 - w) - hz) + (z * r - x * y))
 }
 
 /// `Sech2(x) = 1 - Tanh(x)^2`, from an already computed `tanh(x)`: no extra transcendental.

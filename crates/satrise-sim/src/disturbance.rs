@@ -96,7 +96,7 @@ impl DisturbanceTerm {
                 omega,
                 phase,
             } => {
-                let (s, c) = omega.mul_add(t, phase).sin_cos();
+                let (s, c) = satrise_core::math::sin_cos(omega.mul_add(t, phase));
                 [
                     amplitude * s,
                     amplitude * omega * c,
@@ -140,6 +140,20 @@ impl DisturbanceTerm {
                     e * (g2 + g1 * g1) / (half_width * half_width),
                 ]
             }
+        }
+    }
+
+    /// `d(t)` alone: [`DisturbanceTerm::derivatives`]`(t)[0]` with the same arithmetic, without
+    /// the derivatives' work (a sine needs no cosine).
+    #[inline]
+    pub fn value(&self, t: f64) -> f64 {
+        match *self {
+            Self::Sine {
+                amplitude,
+                omega,
+                phase,
+            } => amplitude * satrise_core::math::sin(omega.mul_add(t, phase)),
+            _ => self.derivatives(t)[0],
         }
     }
 
@@ -237,7 +251,7 @@ impl JointDisturbance {
     /// side.
     pub fn value(&self, t: f64, out: &mut DVector<f64>) {
         for (o, terms) in out.iter_mut().zip(self.joints.iter()) {
-            *o = terms.iter().map(|term| term.derivatives(t)[0]).sum();
+            *o = terms.iter().map(|term| term.value(t)).sum();
         }
     }
 }

@@ -109,7 +109,7 @@ impl SmoothSine {
     /// Value and derivatives at `t` (s).
     pub fn derivatives(&self, t: f64) -> Derivatives {
         // y^(k) = A w^k sin(w t + phi + k pi/2).
-        let (s, c) = self.omega.mul_add(t, self.phase).sin_cos();
+        let (s, c) = satrise_core::math::sin_cos(self.omega.mul_add(t, self.phase));
         let a = self.amplitude;
         let w = self.omega;
         let w2 = w * w;

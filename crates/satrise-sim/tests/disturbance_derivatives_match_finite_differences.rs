@@ -109,3 +109,17 @@ fn joint_disturbance_sums_terms_per_joint() {
     assert_eq!(bounds[1], [0.0; 3]);
     assert_eq!(JointDisturbance::zero(2).dof(), 2);
 }
+
+#[test]
+fn value_alone_is_the_first_derivative_entry_bit_for_bit() {
+    for term in terms() {
+        for k in 0..4000 {
+            let t = f64::from(k) * 0.001 - 0.5;
+            assert_eq!(
+                term.value(t).to_bits(),
+                term.derivatives(t)[0].to_bits(),
+                "{term:?} at t = {t}"
+            );
+        }
+    }
+}

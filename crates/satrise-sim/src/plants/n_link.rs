@@ -179,7 +179,7 @@ impl Kinematics {
         let mut theta = 0.0;
         for ((c, s), &qi) in self.cos.iter_mut().zip(self.sin.iter_mut()).zip(q.iter()) {
             theta += qi;
-            (*s, *c) = theta.sin_cos();
+            (*s, *c) = satrise_core::math::sin_cos(theta);
         }
     }
 

@@ -94,7 +94,7 @@ impl Pendulum {
     /// Gravity torque `m g lc sin(q)` in N m.
     #[inline]
     fn gravity_torque(&self, q: f64) -> f64 {
-        self.mass * self.gravity * self.com_distance * q.sin()
+        self.mass * self.gravity * self.com_distance * satrise_core::math::sin(q)
     }
 
     /// Friction torque `fd q' + fs tanh(k q')` in N m.
@@ -183,6 +183,9 @@ impl Plant for Pendulum {
     fn energy(&self, (): &mut (), q: &DVector<f64>, qdot: &DVector<f64>) -> f64 {
         let w = scalar(qdot);
         0.5 * self.inertia * w * w
-            + self.mass * self.gravity * self.com_distance * (1.0 - scalar(q).cos())
+            + self.mass
+                * self.gravity
+                * self.com_distance
+                * (1.0 - satrise_core::math::cos(scalar(q)))
     }
 }

@@ -114,7 +114,7 @@ impl TwoLinkArm {
     /// `M(q)` as a fixed-size matrix; only `q2` (rad) matters.
     #[inline]
     pub fn mass_matrix2(&self, q2: f64) -> Matrix2<f64> {
-        self.mass_matrix_of_cos(q2.cos())
+        self.mass_matrix_of_cos(satrise_core::math::cos(q2))
     }
 
     #[inline]
@@ -126,14 +126,14 @@ impl TwoLinkArm {
     /// `Mdot(q, q') = [[-2 p3 s2 q2', -p3 s2 q2'], [-p3 s2 q2', 0]]` as a fixed-size matrix.
     #[inline]
     pub fn mass_matrix_dot2(&self, q2: f64, q2dot: f64) -> Matrix2<f64> {
-        let a = -self.p3 * q2.sin() * q2dot;
+        let a = -self.p3 * satrise_core::math::sin(q2) * q2dot;
         Matrix2::new(2.0 * a, a, a, 0.0)
     }
 
     /// `Vm(q, q')` as a fixed-size matrix, `q'` in rad/s.
     #[inline]
     pub fn coriolis_matrix2(&self, q2: f64, q1dot: f64, q2dot: f64) -> Matrix2<f64> {
-        self.coriolis_matrix_of_sin(q2.sin(), q1dot, q2dot)
+        self.coriolis_matrix_of_sin(satrise_core::math::sin(q2), q1dot, q2dot)
     }
 
     #[inline]
@@ -153,7 +153,7 @@ impl TwoLinkArm {
     /// The bias torque `Vm(q, q') q' + F(q')` as a fixed-size vector.
     fn bias2(&self, q: &[f64], qdot: &[f64]) -> Vector2<f64> {
         let (_, q2) = pair_s(q);
-        self.bias_of_sin(q2.sin(), pair_s(qdot))
+        self.bias_of_sin(satrise_core::math::sin(q2), pair_s(qdot))
     }
 
     /// `Vm(q, q') q' + F(q')` from `sin q2`.
@@ -202,7 +202,7 @@ impl TwoLinkArm {
     ) -> bool {
         let (_, q2) = pair_s(q);
         // One sin_cos of q2 for M and the Coriolis terms (the same values as sin and cos).
-        let (s2, c2) = q2.sin_cos();
+        let (s2, c2) = satrise_core::math::sin_cos(q2);
         let m = self.mass_matrix_of_cos(c2);
         let (t1, t2) = pair_s(tau);
         let b = Vector2::new(t1, t2) - self.bias_of_sin(s2, pair_s(qdot));
@@ -322,7 +322,7 @@ impl Plant for TwoLinkArm {
         let (p1, p2) = (self.p1, self.p2);
         // g = p3 cos q2 and h = p3 sin q2 (M and Vm are linear in them), with their time
         // derivatives along q2(t).
-        let (sn, cs) = q2.sin_cos();
+        let (sn, cs) = satrise_core::math::sin_cos(q2);
         let (h, g) = (self.p3 * sn, self.p3 * cs);
         let (h1, g1) = (g * v2, -h * v2);
         let (h2, g2) = (-h * v2 * v2 + g * a2, -g * v2 * v2 - h * a2);

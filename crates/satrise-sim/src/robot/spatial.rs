@@ -217,7 +217,7 @@ impl Se3 {
     /// A pure rotation of `angle` (rad) about the unit `axis` (Rodrigues' formula).
     #[inline]
     pub fn rotation_about(axis: &Vector3<f64>, angle: f64) -> Self {
-        let (s, c) = angle.sin_cos();
+        let (s, c) = satrise_core::math::sin_cos(angle);
         let k = skew(axis);
         Self {
             rotation: Matrix3::identity() + k * s + k * k * (1.0 - c),
