@@ -31,7 +31,7 @@ echo "== cargo test (workspace: unit, integration, doc tests; the SDP certificat
 cargo test --workspace --features satrise-sim/sdp
 
 echo "== cargo test --benches (every criterion bench runs once, so benches cannot rot)"
-cargo test --benches --workspace
+cargo test --benches --workspace --features satrise-sim/sdp
 
 if [ -d "$root/crates/satrise-py" ]; then
     echo "== python: build the package into $venv and run pytest"
