@@ -73,37 +73,78 @@ pub fn staticlib() -> PathBuf {
     lib
 }
 
+/// The C compiler (`$CC`, else `gcc`), or `None` with a message when there is none.
+pub fn cc() -> Option<PathBuf> {
+    let cc = std::env::var_os("CC").map_or_else(|| PathBuf::from("gcc"), PathBuf::from);
+    match Command::new(&cc).arg("--version").output() {
+        Ok(out) if out.status.success() => Some(cc),
+        _ => {
+            eprintln!(
+                "SKIPPED: no C compiler ({} not found); the header was not compiled as C",
+                cc.display()
+            );
+            None
+        }
+    }
+}
+
+/// Compiles `cpp/<name>.c` as strict C11 into `target/<profile>/satrise-ffi-cpp/<name>`.
+pub fn build_c(cc: &Path, name: &str) -> PathBuf {
+    compile(
+        cc,
+        &[
+            "-std=c11",
+            "-O2",
+            "-Wall",
+            "-Wextra",
+            "-Wpedantic",
+            "-Werror",
+        ],
+        &format!("{name}.c"),
+        name,
+    )
+}
+
 /// Compiles `cpp/<name>.cpp` into `target/<profile>/satrise-ffi-cpp/<exe_name>`.
 pub fn build(cxx: &Path, name: &str, exe_name: &str) -> PathBuf {
-    assert_header_current();
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let out_dir = profile_dir().join("satrise-ffi-cpp");
-    std::fs::create_dir_all(&out_dir).unwrap_or_else(|e| panic!("{}: {e}", out_dir.display()));
-    let exe = out_dir.join(exe_name);
-    let out = Command::new(cxx)
-        .args([
+    compile(
+        cxx,
+        &[
             "-std=c++17",
             "-O2",
             "-Wall",
             "-Wextra",
             "-Wpedantic",
             "-Werror",
-        ])
+        ],
+        &format!("{name}.cpp"),
+        exe_name,
+    )
+}
+
+fn compile(compiler: &Path, flags: &[&str], source: &str, exe_name: &str) -> PathBuf {
+    assert_header_current();
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out_dir = profile_dir().join("satrise-ffi-cpp");
+    std::fs::create_dir_all(&out_dir).unwrap_or_else(|e| panic!("{}: {e}", out_dir.display()));
+    let exe = out_dir.join(exe_name);
+    let out = Command::new(compiler)
+        .args(flags)
         // No contraction into FMA, so that the C++ side rounds as the Rust side does.
         .arg("-ffp-contract=off")
         .arg("-I")
         .arg(dir.join("include"))
         .arg("-I")
         .arg(dir.join("cpp"))
-        .arg(dir.join("cpp").join(format!("{name}.cpp")))
+        .arg(dir.join("cpp").join(source))
         .arg(staticlib())
         .args(["-lpthread", "-ldl", "-lm", "-o"])
         .arg(&exe)
         .output()
-        .unwrap_or_else(|e| panic!("running {}: {e}", cxx.display()));
+        .unwrap_or_else(|e| panic!("running {}: {e}", compiler.display()));
     assert!(
         out.status.success(),
-        "compiling {name}.cpp failed:\n{}",
+        "compiling {source} failed:\n{}",
         String::from_utf8_lossy(&out.stderr)
     );
     exe
