@@ -59,6 +59,36 @@
 //! double u[2];
 //! SatriseStatus s = satrise_f64_update(&ctrl, 2, q, q_dot, qd, qd_dot, M, Mdot, 1e-3, u);
 //! ```
+//!
+//! ## Example (Rust, through the same functions)
+//! ```
+//! use satrise_ffi::*;
+//! let mut gamma1 = [0.0; SATRISE_MAX_DOF];
+//! gamma1[..2].copy_from_slice(&[30.0, 8.0]);
+//! let gains = SatriseGainsF64 {
+//!     n: 2, alpha1: 6.0, alpha2: 1.0, alpha3: 40.0, gamma1, gamma2: 40.0, beta: 26.0,
+//! };
+//! let mut ctrl = SatriseF64::default();
+//! let null = core::ptr::null_mut();
+//! // SAFETY: valid storage and gains; `err` may be NULL.
+//! assert_eq!(unsafe { satrise_f64_init(&mut ctrl, &gains, 0, null) }, SatriseStatus::Ok);
+//! let (q, zero) = ([0.3, -0.2], [0.0; 2]);
+//! let (m, m_dot) = ([3.9, 0.4, 0.4, 0.2], [0.0; 4]);
+//! let mut u = [0.0; 2];
+//! let update = |ctrl: &mut SatriseF64, q: &[f64; 2], u: &mut [f64; 2]| {
+//!     // SAFETY: arrays of n = 2 and n * n = 4 values.
+//!     unsafe {
+//!         satrise_f64_update(ctrl, 2, q.as_ptr(), zero.as_ptr(), zero.as_ptr(),
+//!             zero.as_ptr(), m.as_ptr(), m_dot.as_ptr(), 1e-3, u.as_mut_ptr())
+//!     }
+//! };
+//! assert_eq!(update(&mut ctrl, &q, &mut u), SatriseStatus::Ok);
+//! assert!(u[0].abs() <= 30.0 && u[1].abs() <= 8.0);
+//! assert_eq!(update(&mut ctrl, &[f64::NAN, 0.0], &mut u), SatriseStatus::NonFinite);
+//! assert_eq!(u, [0.0; 2]);
+//! // SAFETY: valid storage.
+//! assert_eq!(unsafe { satrise_f64_mode(&ctrl) }, SatriseMode::Faulted);
+//! ```
 #![no_std]
 #![cfg_attr(test, allow(clippy::unwrap_used, clippy::float_cmp))]
 

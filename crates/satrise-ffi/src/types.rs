@@ -50,22 +50,34 @@ pub struct SatriseF64 {
 }
 
 impl SatriseF64 {
-    /// Zeroed storage, holding no controller.
-    #[cfg(feature = "alloc")]
-    pub(crate) const fn empty() -> Self {
+    /// Zeroed storage, holding no controller (calls on it return
+    /// `SATRISE_STATUS_NOT_INITIALIZED` until `satrise_f64_init`).
+    pub const fn empty() -> Self {
         Self {
             opaque: [0; SATRISE_F64_WORDS],
         }
     }
 }
 
+impl Default for SatriseF64 {
+    fn default() -> Self {
+        Self::empty()
+    }
+}
+
 impl SatriseF32 {
-    /// Zeroed storage, holding no controller.
-    #[cfg(feature = "alloc")]
-    pub(crate) const fn empty() -> Self {
+    /// Zeroed storage, holding no controller (calls on it return
+    /// `SATRISE_STATUS_NOT_INITIALIZED` until `satrise_f32_init`).
+    pub const fn empty() -> Self {
         Self {
             opaque: [0; SATRISE_F32_WORDS],
         }
+    }
+}
+
+impl Default for SatriseF32 {
+    fn default() -> Self {
+        Self::empty()
     }
 }
 
