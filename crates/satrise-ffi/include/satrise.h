@@ -125,8 +125,10 @@ enum SatriseStatus
      */
     SATRISE_STATUS_BAD_LAW = 13,
     /**
-     * The controller storage was never initialised, or was destroyed, or holds the other
-     * precision.
+     * The controller storage holds no controller of this precision: zeroed (e.g. a static
+     * or `SatriseF64 c = {0};`), deinitialised, a failed `init`, or the other precision.
+     * Storage that was never written at all holds whatever bytes it held: initialise every
+     * storage before use (the tag check is a safety net, not a guarantee).
      */
     SATRISE_STATUS_NOT_INITIALIZED = 14,
     /**

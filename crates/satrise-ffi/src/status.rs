@@ -51,8 +51,10 @@ pub enum SatriseStatus {
     /// The `law` argument is neither `SATRISE_LAW_DERIVED` nor `SATRISE_LAW_AS_PRINTED`
     /// (`got`: the value).
     BadLaw = 13,
-    /// The controller storage was never initialised, or was destroyed, or holds the other
-    /// precision.
+    /// The controller storage holds no controller of this precision: zeroed (e.g. a static
+    /// or `SatriseF64 c = {0};`), deinitialised, a failed `init`, or the other precision.
+    /// Storage that was never written at all holds whatever bytes it held: initialise every
+    /// storage before use (the tag check is a safety net, not a guarantee).
     NotInitialized = 14,
     /// A Rust panic was caught at the boundary (a bug in satrise: please report it). The
     /// controller, if any, is latched Faulted.
