@@ -62,9 +62,11 @@ fn profile_dir() -> PathBuf {
     }
 }
 
-/// The staticlib cargo built (as a dependency of this test) in the same profile.
+/// The staticlib cargo built as a dependency of this test: `deps/libsatrise_ffi.a` beside
+/// the test binary (rustc's own output of this build; the copy one level up is only
+/// refreshed by `cargo build`, so it can be stale or absent).
 pub fn staticlib() -> PathBuf {
-    let lib = profile_dir().join("libsatrise_ffi.a");
+    let lib = profile_dir().join("deps").join("libsatrise_ffi.a");
     assert!(
         lib.is_file(),
         "{} not found: cargo builds it with the tests (crate-type staticlib)",
