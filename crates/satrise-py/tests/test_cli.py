@@ -41,3 +41,20 @@ def test_gains_subcommand_matches_binding() -> None:
     assert p.returncode == 0 and p.stdout == out
     d = satrise.design_gains([30.0, 8.0], m_lower=0.1, zeta_nd1=10.0, zeta_nd2=50.0)
     assert f"{d.gains.alpha3:.4}"[:4] in out
+
+
+def test_run_format_npy_loads_with_numpy_and_equals_simulate(tmp_path: Path) -> None:
+    import numpy as np
+
+    scenario = tmp_path / "short.toml"
+    scenario.write_text(run("run", "--print-default").stdout.replace("duration = 20.0", "duration = 0.3"))
+    p = run("run", str(scenario), "--format", "npy", "--out", str(tmp_path / "o"))
+    assert p.returncode == 0, p.stderr
+    log = np.load(tmp_path / "o" / "log.npy")
+    mon = np.load(tmp_path / "o" / "monitor.npy")
+    assert log.dtype.names[:3] == ("t", "q_0", "q_1")
+    assert mon.dtype.names == ("t", "v_l", "p", "nd_norm", "nd_dot_norm")
+    res = satrise.simulate(str(scenario))
+    assert len(log) == len(res.t) == len(mon)
+    assert np.array_equal(log["t"], res.t)
+    assert np.array_equal(log["u_0"], np.asarray(res.u)[:, 0])

@@ -9,11 +9,12 @@ use clap::{Args, Parser, Subcommand};
 use nalgebra::{DVector, Dyn};
 use satrise_core::{Bounds, ConditionReport, DesignSpec, Gains, check_conditions, design_gains};
 
+use crate::npy::NpySink;
 use crate::plant::Plant as _;
 use crate::plot::Figure;
 use crate::scenario::{Scenario, ScenarioError};
 use crate::simulate::{Budget, RunControl, SimResult, Storage};
-use crate::sink::{CsvSink, MemorySink, Tee, Thinned};
+use crate::sink::{CsvSink, MemorySink, Sink, Tee, Thinned};
 
 /// Saturated RISE control: simulate, check and design gains.
 #[derive(Debug, Parser)]
@@ -35,6 +36,11 @@ pub enum Command {
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Format of the log and the monitor's series: `csv` (log.csv, monitor.csv) or `npy`
+        /// (log.npy, monitor.npy: NumPy structured arrays with the CSV's columns as fields,
+        /// bit-exact, for `np.load`).
+        #[arg(long, value_enum, default_value_t = LogFormat::Csv)]
+        format: LogFormat,
         /// Print the default scenario's TOML and exit.
         #[arg(long)]
         print_default: bool,
@@ -50,6 +56,15 @@ pub enum Command {
     },
     /// Check the paper's conditions (23)-(26) for given gains, or design gains.
     Gains(GainsArgs),
+}
+
+/// How `satrise run` writes the log and the monitor's series.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LogFormat {
+    /// Comma-separated text, every value in Rust's shortest round-trip form.
+    Csv,
+    /// NumPy `.npy` structured arrays (see [`crate::npy`]).
+    Npy,
 }
 
 /// Arguments of `satrise gains`.
@@ -138,13 +153,14 @@ pub fn main_with_cancel<I: IntoIterator<Item = String>>(
         Command::Run {
             scenario,
             out: dir,
+            format,
             print_default,
         } => {
             if print_default {
                 let _ = write!(out, "{}", crate::scenario::DEFAULT_SCENARIO);
                 return 0;
             }
-            run(scenario.as_deref(), &dir, out, err, cancel)
+            run(scenario.as_deref(), &dir, format, out, err, cancel)
         }
         Command::Compare { scenario, out: dir } => {
             compare_cmd(scenario.as_deref(), &dir, out, cancel)
@@ -238,6 +254,7 @@ fn create_file(path: &Path) -> Result<std::io::BufWriter<std::fs::File>, String>
 fn run(
     path: Option<&Path>,
     dir: &Path,
+    format: LogFormat,
     out: &mut dyn Write,
     err: &mut dyn Write,
     cancel: Option<&AtomicBool>,
@@ -247,19 +264,26 @@ fn run(
         .build(&base)
         .map_err(|e: ScenarioError| e.to_string())?;
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let csv = dir.join("log.csv");
-    let mon_csv = dir.join("monitor.csv");
+    let ext = match format {
+        LogFormat::Csv => "csv",
+        LogFormat::Npy => "npy",
+    };
+    let csv = dir.join(format!("log.{ext}"));
+    let mon_csv = dir.join(format!("monitor.{ext}"));
     let monitor =
         built.options.monitor && built.external.is_none() && built.controller.satrise().is_some();
+    let log_file = create_file(&csv)?;
+    let monitor_file = if monitor {
+        Some(create_file(&mon_csv)?)
+    } else {
+        None
+    };
+    let file_sink: Box<dyn Sink> = match format {
+        LogFormat::Csv => Box::new(CsvSink::new(log_file, monitor_file)),
+        LogFormat::Npy => Box::new(NpySink::new(log_file, monitor_file)),
+    };
     let mut sink = Tee(
-        CsvSink::new(
-            create_file(&csv)?,
-            if monitor {
-                Some(create_file(&mon_csv)?)
-            } else {
-                None
-            },
-        ),
+        file_sink,
         Thinned::new(
             MemorySink::default(),
             Thinned::<MemorySink>::every_for(built_logged(&built), PLOT_POINTS),

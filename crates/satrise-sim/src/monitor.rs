@@ -140,6 +140,14 @@ pub struct MonitorRow {
     pub nd_dot_norm: f64,
 }
 
+impl MonitorRow {
+    /// The row's values in the order of [`crate::sink::MONITOR_CSV_HEADER`]'s columns (the
+    /// CSV and `.npy` writers both take them from here).
+    pub fn values(&self) -> [f64; 5] {
+        [self.t, self.v_l, self.p, self.nd_norm, self.nd_dot_norm]
+    }
+}
+
 /// Accumulates the monitor along a run. It keeps running aggregates only (memory
 /// independent of the duration); each sample's values are returned by
 /// [`LyapunovMonitor::observe`] for a sink to store or stream.

@@ -42,6 +42,21 @@ pub trait Sink {
     }
 }
 
+impl<S: Sink + ?Sized> Sink for Box<S> {
+    fn storage(&self) -> Storage {
+        (**self).storage()
+    }
+    fn begin(&mut self, dof: usize, monitor: bool, samples: usize) -> io::Result<()> {
+        (**self).begin(dof, monitor, samples)
+    }
+    fn sample(&mut self, row: &LogRow<'_>, monitor: Option<&MonitorRow>) -> io::Result<()> {
+        (**self).sample(row, monitor)
+    }
+    fn finish(&mut self) -> io::Result<()> {
+        (**self).finish()
+    }
+}
+
 /// Drops every sample: a run that only wants metrics (a sweep).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct NullSink;
@@ -156,11 +171,12 @@ pub fn write_log_row(w: &mut dyn Write, row: &LogRow<'_>) -> io::Result<()> {
 /// # Errors
 /// The writer's error.
 pub fn write_monitor_row(w: &mut dyn Write, r: &MonitorRow) -> io::Result<()> {
-    writeln!(
-        w,
-        "{:?},{:?},{:?},{:?},{:?}",
-        r.t, r.v_l, r.p, r.nd_norm, r.nd_dot_norm
-    )
+    let mut sep = "";
+    for v in r.values() {
+        write!(w, "{sep}{v:?}")?;
+        sep = ",";
+    }
+    writeln!(w)
 }
 
 /// Streams the log (and the monitor's series) as CSV, exactly as [`Log::to_csv`] and
