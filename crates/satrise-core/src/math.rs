@@ -216,12 +216,25 @@ pub fn sech2_from_tanh<T: RealField + Copy>(tanh_x: T) -> T {
     T::one() - tanh_x * tanh_x
 }
 
-/// `ln cosh(x)` computed stably as `|x| + ln(1 + exp(-2|x|)) - ln 2` (no overflow).
+/// `ln cosh(x)`: for `|x| < 1/64` (tracking errors, the monitor's usual case) its Taylor
+/// series `x^2/2 - x^4/12 + x^6/45 - 17 x^8/2520 + 31 x^10/14175` (the next term is below
+/// 2^-60 of the first), accurate to a few ulp (tested: 1 ulp in f32 against the rounded f64
+/// value, 4 ulp in f64 against `ln(1 + 2 sinh^2(x/2))`) and with no transcendental call;
+/// above, stably as
+/// `|x| + ln(1 + exp(-2|x|)) - ln 2` (no overflow). The second form alone loses relative
+/// accuracy for small `|x|` (it subtracts numbers near `ln 2`).
 #[inline]
 pub fn ln_cosh<T: RealField + Copy>(x: T) -> T {
+    let c = |v: f64| -> T { nalgebra::convert(v) };
     let a = x.abs();
-    let two = T::one() + T::one();
-    a + (-(two * a)).exp().ln_1p() - two.ln()
+    if a < c(0.015_625) {
+        let z = x * x;
+        let p = c(1.0 / 45.0) + z * (c(-17.0 / 2520.0) + z * c(31.0 / 14175.0));
+        z * (c(0.5) + z * (c(-1.0 / 12.0) + z * p))
+    } else {
+        let two = T::one() + T::one();
+        a + (-(two * a)).exp().ln_1p() - two.ln()
+    }
 }
 
 /// `atanh(x)` with `x` first clamped into `[-1 + eps, 1 - eps]`, so it is always finite.
@@ -301,6 +314,41 @@ mod tests {
         assert!(tanh(f64::NAN).is_nan());
         assert!(tanh(-0.0_f64).is_sign_negative());
         assert_eq!(tanh(1e308_f64), 1.0);
+    }
+
+    #[test]
+    #[allow(clippy::cast_possible_truncation, clippy::cast_possible_wrap)]
+    fn ln_cosh_series_is_within_a_few_ulps_below_one_sixty_fourth() {
+        // Reference: ln cosh x = ln(1 + 2 sinh^2(x/2)), accurate for small x.
+        let mut worst = 0;
+        let mut x = 1e-300_f64;
+        while x < 0.015_625 {
+            let s = (0.5 * x).sinh();
+            let want = (2.0 * s * s).ln_1p();
+            worst = worst
+                .max(ulps64(ln_cosh(x), want))
+                .max(ulps64(ln_cosh(-x), want));
+            x *= 1.001;
+        }
+        assert!(worst <= 4, "worst {worst} ulp");
+        // f32 against the f64 value rounded: the series' own error.
+        let key = |v: f32| {
+            let i = v.to_bits() as i32;
+            if i < 0 { i32::MIN - i } else { i }
+        };
+        let mut worst32 = 0;
+        let mut x = 1e-30_f32;
+        while x < 0.015_625 {
+            let want = ln_cosh(f64::from(x)) as f32;
+            worst32 = worst32.max(key(ln_cosh(x)).abs_diff(key(want)));
+            x *= 1.0001;
+        }
+        assert!(worst32 <= 1, "f32: worst {worst32} ulp");
+        // The two forms meet at the switch.
+        let below = f64::from_bits(0.015_625_f64.to_bits() - 1);
+        let (lo, hi) = (ln_cosh(below), ln_cosh(0.015_625));
+        assert!(lo <= hi && (hi - lo) < 1e-15, "{lo} {hi}");
+        assert!((ln_cosh(1e-3_f32) - 5e-7).abs() < 1e-12);
     }
 
     #[test]
