@@ -542,7 +542,12 @@ where
         {
             Ok(())
         } else {
-            Err(SimError::Diverged { t, signal: "M(q)" })
+            let why =
+                crate::forward_failure::diagnose(sim.plant, &mut p.plant_ws, q, qdot, &p.tau, &p.d);
+            Err(SimError::Diverged {
+                t,
+                signal: why.signal(),
+            })
         }
     }
 

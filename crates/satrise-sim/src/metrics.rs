@@ -55,6 +55,37 @@ pub struct Metrics {
     pub samples: usize,
 }
 
+impl Metrics {
+    /// The name of the first metric that is NaN or infinite, if any: with every input
+    /// finite, sums of squares can still overflow (`q0 = [1e200, -1e200]` gives an RMS error
+    /// of infinity), which would otherwise be reported as a number.
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::DVector;
+    /// use satrise_sim::metrics::{Metrics, MetricsOptions};
+    /// let mut acc = Metrics::new(DVector::from_element(1, 1.0), MetricsOptions::default(), 1.0);
+    /// acc.observe(1.0, &[1e200], &[0.0], &[0.0]);
+    /// assert_eq!(acc.finish().first_non_finite(), Some("rms_e1"));
+    /// ```
+    pub fn first_non_finite(&self) -> Option<&'static str> {
+        let all = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        [
+            ("rms_e1", self.rms_e1.is_finite()),
+            ("max_e1", self.max_e1.is_finite()),
+            ("rms_e1_joint", all(&self.rms_e1_joint)),
+            ("max_e1_joint", all(&self.max_e1_joint)),
+            ("max_e1_overall", self.max_e1_overall.is_finite()),
+            ("max_u", all(&self.max_u)),
+            ("max_u_commanded", all(&self.max_u_commanded)),
+            ("control_energy", self.control_energy.is_finite()),
+        ]
+        .into_iter()
+        .find(|(_, ok)| !ok)
+        .map(|(name, _)| name)
+    }
+}
+
 /// Accumulates [`Metrics`] sample by sample, allocation-free per sample.
 #[derive(Debug, Clone)]
 pub struct MetricsAccumulator {

@@ -91,7 +91,8 @@ pub enum SimError {
     Diverged {
         /// Time in s.
         t: f64,
-        /// The signal: "q", "q'" or "M(q)".
+        /// The signal: "q", "q'", or the term of the forward dynamics that failed
+        /// ([`crate::forward_failure::ForwardFailure::signal`]: "M(q)", "d(t)", "q''", ...).
         signal: &'static str,
     },
     /// The controller refused a sample (it is then faulted).

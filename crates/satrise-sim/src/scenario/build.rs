@@ -620,14 +620,15 @@ impl Built {
     /// log bit for bit (tested).
     ///
     /// # Errors
-    /// [`ScenarioError::Simulation`] when the run fails, is over budget or is cancelled.
+    /// [`ScenarioError::Simulation`] when the run fails, is over budget or is cancelled;
+    /// [`ScenarioError::Overflow`] when a metric overflowed.
     pub fn run_into(
         &mut self,
         sink: &mut dyn Sink,
         control: &mut RunControl<'_>,
     ) -> Result<RunReport, ScenarioError> {
         use crate::plant::Plant as _;
-        match self.plant.dof() {
+        let report = match self.plant.dof() {
             1 => self.run_fixed::<1>(sink, control),
             2 => self.run_fixed::<2>(sink, control),
             3 => self.run_fixed::<3>(sink, control),
@@ -636,6 +637,10 @@ impl Built {
             6 => self.run_fixed::<6>(sink, control),
             7 => self.run_fixed::<7>(sink, control),
             _ => self.run_into_dyn(sink, control),
+        }?;
+        match report.metrics.first_non_finite() {
+            Some(metric) => Err(ScenarioError::Overflow { metric }),
+            None => Ok(report),
         }
     }
 

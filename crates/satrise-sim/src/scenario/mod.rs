@@ -60,4 +60,14 @@ pub enum ScenarioError {
     /// The run itself failed.
     #[error(transparent)]
     Simulation(SimError),
+    /// The run finished but one of its metrics overflowed although every input was finite
+    /// (a start far from the trajectory, `simulation.q0 = [1e200, -1e200]`, squares the error
+    /// to infinity).
+    #[error(
+        "the run's metric {metric} overflowed although every input was finite (inputs out of range, e.g. simulation.q0 or qdot0 far from the trajectory)"
+    )]
+    Overflow {
+        /// The metric, e.g. `rms_e1`.
+        metric: &'static str,
+    },
 }
