@@ -68,10 +68,33 @@ pub fn compare(scenario: &Scenario, base: &Path) -> Result<Vec<CompareRow>, Scen
 /// # Errors
 /// The first [`ScenarioError`].
 pub fn build_all(scenario: &Scenario, base: &Path) -> Result<Vec<Built>, ScenarioError> {
-    std::iter::once(&scenario.controller)
-        .chain(scenario.baselines.iter())
-        .map(|spec| scenario.build_with(base, spec))
+    let main = scenario.build_with(base, &scenario.controller)?;
+    std::iter::once(Ok(main))
+        .chain(scenario.baselines.iter().enumerate().map(|(i, spec)| {
+            scenario
+                .build_with(base, spec)
+                .map_err(|e| baseline_error(e, i))
+        }))
         .collect()
+}
+
+/// An error of `baselines[i]` under its own key: the controller's builder names
+/// `controller.<key>`, and its gain errors name no table at all.
+fn baseline_error(e: ScenarioError, i: usize) -> ScenarioError {
+    let table = format!("baselines[{i}]");
+    match e {
+        ScenarioError::Invalid { key, message } => ScenarioError::Invalid {
+            key: key
+                .strip_prefix("controller")
+                .map_or(key.clone(), |rest| format!("{table}{rest}")),
+            message,
+        },
+        ScenarioError::Gains(g) => ScenarioError::Invalid {
+            key: table,
+            message: g.to_string(),
+        },
+        other => other,
+    }
 }
 
 /// Runs each of `builds` (from [`build_all`]) and measures it.

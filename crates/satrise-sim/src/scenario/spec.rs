@@ -36,6 +36,28 @@ pub struct Scenario {
     pub baselines: Vec<ControllerSpec>,
 }
 
+/// One number per joint of the two-link arm under `key`; serde's own errors ("invalid
+/// length 1, expected an array of length 2 in `plant`") do not name the key.
+fn pair<'de, D: serde::Deserializer<'de>>(d: D, key: &str) -> Result<Option<[f64; 2]>, D::Error> {
+    use serde::de::Error as _;
+    let v = Vec::<f64>::deserialize(d).map_err(|e| D::Error::custom(format!("{key}: {e}")))?;
+    match v.as_slice() {
+        [a, b] => Ok(Some([*a, *b])),
+        _ => Err(D::Error::custom(format!(
+            "{key}: has {} entries, the two-link arm has 2 joints",
+            v.len()
+        ))),
+    }
+}
+
+fn plant_fd<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, D::Error> {
+    pair(d, "plant.fd")
+}
+
+fn plant_fs<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, D::Error> {
+    pair(d, "plant.fs")
+}
+
 /// A plant, by kind.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
@@ -49,8 +71,10 @@ pub enum PlantSpec {
         /// kg m^2.
         p3: Option<f64>,
         /// Viscous friction, N m s.
+        #[serde(default, deserialize_with = "plant_fd")]
         fd: Option<[f64; 2]>,
         /// Coulomb friction level, N m.
+        #[serde(default, deserialize_with = "plant_fs")]
         fs: Option<[f64; 2]>,
         /// k of `tanh(k q')`, s/rad.
         friction_sharpness: Option<f64>,

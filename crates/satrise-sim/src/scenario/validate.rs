@@ -60,6 +60,7 @@ impl Scenario {
                 fd,
                 fs,
                 friction_sharpness,
+                urdf,
                 ..
             } => {
                 for (name, v) in [("fd", fd), ("fs", fs)] {
@@ -67,8 +68,11 @@ impl Scenario {
                         nonnegative(|| format!("plant.{name}[{i}]"), *x)?;
                     }
                 }
-                if let Some(k) = friction_sharpness {
-                    nonnegative(|| "plant.friction_sharpness".into(), *k)?;
+                match friction_sharpness {
+                    // The URDF loader's tanh(k q') needs k > 0 (it called 0 "non-finite").
+                    Some(k) if *urdf => positive(|| "plant.friction_sharpness".into(), *k)?,
+                    Some(k) => nonnegative(|| "plant.friction_sharpness".into(), *k)?,
+                    None => {}
                 }
             }
             PlantSpec::Pendulum {
