@@ -67,15 +67,17 @@ pub enum LogFormat {
     Npy,
 }
 
-/// Arguments of `satrise gains`.
+/// Arguments of `satrise gains`. Negative numbers parse as values (`--m-lower -0.1`), so
+/// that the checks below reject them by name instead of clap calling them flags.
 #[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
 pub struct GainsArgs {
     /// Estimate m_lower, zeta_Nd1 and zeta_Nd2 from this scenario's plant, trajectory and
     /// disturbance (m_lower over q0 +- 1 rad and the trajectory's range), and take gamma1
     /// from its controller unless --gamma1 is given.
     #[arg(long)]
     pub scenario: Option<PathBuf>,
-    /// Safety factor on the estimated bounds (with --scenario).
+    /// Safety factor on the estimated bounds (with --scenario), finite and >= 1.
     #[arg(long, default_value_t = 1.2)]
     pub safety: f64,
     /// With --scenario on a URDF robot: take gamma1 from the URDF's effort limits (the
@@ -225,12 +227,15 @@ fn compare_cmd(
 ) -> Result<(), String> {
     let (scenario, base, name) = load(path)?;
     let builds = crate::compare::build_all(&scenario, &base).map_err(|e| e.to_string())?;
+    // The output is opened before the runs, so that a bad --out costs no run.
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let md = dir.join("compare.md");
+    let mut md_file = create_file(&md)?;
     let rows =
         crate::compare::run_all_with(builds, cancel, &mut |_| {}).map_err(|e| e.to_string())?;
     let table = crate::compare::table(&rows);
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let md = dir.join("compare.md");
-    std::fs::write(&md, format!("Scenario: {name}\n\n{table}"))
+    write!(md_file, "Scenario: {name}\n\n{table}")
+        .and_then(|()| md_file.flush())
         .map_err(|e| format!("cannot write {}: {e}", md.display()))?;
     let svg = dir.join("compare.svg");
     crate::compare::write_overlay(&rows, &svg)
@@ -434,6 +439,7 @@ pub fn summary(name: &str, r: &SimResult) -> String {
             "  measured m_lower, zeta_Nd1, zeta_Nd2",
             format!("{:.3}, {:.3}, {:.3}", b.m_lower, b.zeta_nd1, b.zeta_nd2)
         );
+        s.push_str(&mon.certificate_lines());
         if let Some(c) = &mon.conditions {
             s.push_str(&conditions_table(c, mon.zeta));
         }
@@ -605,7 +611,18 @@ fn scenario_bounds(
     Ok((bounds, gamma1))
 }
 
+/// `--safety` finite and `>= 1` (`max(1.0)` in [`scenario_bounds`] would turn a NaN, 0 or
+/// -1 into 1 silently).
+fn check_safety(safety: f64) -> Result<(), String> {
+    if safety.is_finite() && safety >= 1.0 {
+        Ok(())
+    } else {
+        Err(format!("--safety must be finite and >= 1, got {safety}"))
+    }
+}
+
 fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
+    check_safety(a.safety)?;
     let (estimated, scenario_gamma1) = match &a.scenario {
         Some(p) => {
             let (b, g) = scenario_bounds(p, a.safety, a.effort_limits)?;
