@@ -69,9 +69,10 @@ impl Controller {
         qd_dot: &Bound<'py, PyAny>,
         M: &Bound<'py, PyAny>,
         Mdot: &Bound<'py, PyAny>,
-        dt: f64,
+        dt: &Bound<'py, PyAny>,
         check_m: bool,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let dt = convert::real(dt, "dt")?;
         let n = self.inner.dof();
         let q = convert::vector(py, q, "q", n, false)?;
         let qdot = convert::vector(py, qdot, "qdot", n, false)?;

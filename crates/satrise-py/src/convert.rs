@@ -176,6 +176,52 @@ pub fn finite_scalar(py: Python<'_>, x: f64, name: &str) -> PyResult<f64> {
     }
 }
 
+/// A real number (a Python `int`, `float`, `bool` or anything with `__float__`) named
+/// `name` in errors: pyo3's own message ("must be real number, not str") does not say which
+/// argument was wrong.
+///
+/// # Errors
+/// `TypeError` naming `name` and the type that came.
+pub fn real(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<f64> {
+    obj.extract::<f64>().map_err(|_| {
+        pyo3::exceptions::PyTypeError::new_err(format!(
+            "{name} must be a real number, got {}",
+            type_name(obj)
+        ))
+    })
+}
+
+/// [`real`] for an optional argument: absent or `None` is `None`.
+///
+/// # Errors
+/// As [`real`].
+pub fn opt_real(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<f64>> {
+    match obj {
+        Some(o) if !o.is_none() => real(o, name).map(Some),
+        _ => Ok(None),
+    }
+}
+
+/// An optional fixed-length tuple of real numbers (`fd=(5.3, 1.1)`), named `name` in errors.
+///
+/// # Errors
+/// `ShapeError` for any length but `N`, `InputError` for a non-numeric entry.
+pub fn opt_array<const N: usize>(
+    py: Python<'_>,
+    obj: Option<&Bound<'_, PyAny>>,
+    name: &str,
+) -> PyResult<Option<[f64; N]>> {
+    let Some(o) = obj.filter(|o| !o.is_none()) else {
+        return Ok(None);
+    };
+    let v = vector(py, o, name, N, false)?;
+    let mut out = [0.0; N];
+    for (d, s) in out.iter_mut().zip(v.iter()) {
+        *d = *s;
+    }
+    Ok(Some(out))
+}
+
 /// A vector as a 1-D array.
 pub fn to_array1<'py>(py: Python<'py>, v: &DVector<f64>) -> Bound<'py, PyArray1<f64>> {
     PyArray1::from_slice(py, v.as_slice())

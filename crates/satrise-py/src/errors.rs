@@ -222,12 +222,22 @@ pub fn simulation(py: Python<'_>, message: String, t: Option<f64>, signal: Optio
     err
 }
 
+/// A simulator signal under its Python name (`q'` is `qdot`, `q''` is `qddot`).
+pub fn python_signal(signal: &str) -> &str {
+    match signal {
+        "q'" => "qdot",
+        "q''" => "qddot",
+        "Vm(q, q') q' + F(q')" => "Vm(q, qdot) qdot + F(qdot)",
+        other => other,
+    }
+}
+
 /// A simulator error: setup problems are `ScenarioError`, failures while running are
 /// `SimulationError`.
 pub fn sim(py: Python<'_>, e: &SimError) -> PyErr {
     match e {
         SimError::Diverged { t, signal } => {
-            let signal = if *signal == "q'" { "qdot" } else { signal };
+            let signal = python_signal(signal);
             simulation(py, e.to_string(), Some(*t), Some(signal))
         }
         SimError::Controller { t, source } => {
@@ -257,6 +267,7 @@ pub fn sim(py: Python<'_>, e: &SimError) -> PyErr {
 pub fn scenario(py: Python<'_>, e: &ScenarioError) -> PyErr {
     match e {
         ScenarioError::Simulation(s) => sim(py, s),
+        ScenarioError::Overflow { metric } => simulation(py, e.to_string(), None, Some(metric)),
         ScenarioError::Robot(r) => new_err(py, Kind::Urdf, format!("invalid scenario: plant: {r}")),
         _ => new_err(py, Kind::Scenario, e.to_string()),
     }

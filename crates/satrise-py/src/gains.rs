@@ -87,14 +87,23 @@ impl Gains {
     #[allow(clippy::too_many_arguments)]
     fn py_new(
         py: Python<'_>,
-        alpha1: f64,
-        alpha2: f64,
-        alpha3: f64,
+        alpha1: &Bound<'_, PyAny>,
+        alpha2: &Bound<'_, PyAny>,
+        alpha3: &Bound<'_, PyAny>,
         gamma1: &Bound<'_, PyAny>,
-        gamma2: f64,
-        beta: f64,
+        gamma2: &Bound<'_, PyAny>,
+        beta: &Bound<'_, PyAny>,
         dof: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        let (alpha1, alpha2, alpha3) = (
+            convert::real(alpha1, "alpha1")?,
+            convert::real(alpha2, "alpha2")?,
+            convert::real(alpha3, "alpha3")?,
+        );
+        let (gamma2, beta) = (
+            convert::real(gamma2, "gamma2")?,
+            convert::real(beta, "beta")?,
+        );
         let dof = dof_arg(py, dof)?;
         let g1 = gamma1_vector(py, gamma1, dof)?;
         CoreGains::new(alpha1, alpha2, alpha3, g1, gamma2, beta)
@@ -357,11 +366,16 @@ impl ConditionReport {
     }
 }
 
-fn bounds(py: Python<'_>, m_lower: f64, zeta_nd1: f64, zeta_nd2: f64) -> PyResult<Bounds<f64>> {
+fn bounds(
+    py: Python<'_>,
+    m_lower: &Bound<'_, PyAny>,
+    zeta_nd1: &Bound<'_, PyAny>,
+    zeta_nd2: &Bound<'_, PyAny>,
+) -> PyResult<Bounds<f64>> {
     let b = Bounds {
-        m_lower,
-        zeta_nd1,
-        zeta_nd2,
+        m_lower: convert::real(m_lower, "m_lower")?,
+        zeta_nd1: convert::real(zeta_nd1, "zeta_nd1")?,
+        zeta_nd2: convert::real(zeta_nd2, "zeta_nd2")?,
     };
     b.validate().map_err(|e| errors::gain(py, e))?;
     Ok(b)
@@ -374,17 +388,24 @@ fn bounds(py: Python<'_>, m_lower: f64, zeta_nd1: f64, zeta_nd2: f64) -> PyResul
 /// # Errors
 /// `GainError` for a NaN, infinite or out-of-range value.
 #[pyfunction]
-#[pyo3(signature = (gains, *, m_lower, zeta_nd1, zeta_nd2, zeta, gamma_a_fraction=0.5))]
+// Numbers arrive untyped so that a wrong type names its argument; the text signature
+// keeps the defaults Python shows.
+#[pyo3(
+    signature = (gains, *, m_lower, zeta_nd1, zeta_nd2, zeta, gamma_a_fraction=None),
+    text_signature = "(gains, *, m_lower, zeta_nd1, zeta_nd2, zeta, gamma_a_fraction=0.5)"
+)]
 pub fn check_conditions(
     py: Python<'_>,
     gains: &Gains,
-    m_lower: f64,
-    zeta_nd1: f64,
-    zeta_nd2: f64,
-    zeta: f64,
-    gamma_a_fraction: f64,
+    m_lower: &Bound<'_, PyAny>,
+    zeta_nd1: &Bound<'_, PyAny>,
+    zeta_nd2: &Bound<'_, PyAny>,
+    zeta: &Bound<'_, PyAny>,
+    gamma_a_fraction: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<ConditionReport> {
     let b = bounds(py, m_lower, zeta_nd1, zeta_nd2)?;
+    let zeta = convert::real(zeta, "zeta")?;
+    let gamma_a_fraction = convert::opt_real(gamma_a_fraction, "gamma_a_fraction")?.unwrap_or(0.5);
     satrise_core::check_conditions(&gains.inner, &b, zeta, gamma_a_fraction)
         .map(|inner| ConditionReport { inner })
         .map_err(|e| errors::gain(py, e))
@@ -398,14 +419,29 @@ pub fn check_conditions(
 /// # Errors
 /// `InputError` unless `inertia` is finite and `> 0`.
 #[pyfunction]
-pub fn lyapunov_origin_rate(py: Python<'_>, gains: &Gains, inertia: f64) -> PyResult<f64> {
+pub fn lyapunov_origin_rate(
+    py: Python<'_>,
+    gains: &Gains,
+    inertia: &Bound<'_, PyAny>,
+) -> PyResult<f64> {
+    let inertia = convert::real(inertia, "inertia")?;
     if !(inertia.is_finite() && inertia > 0.0) {
         return Err(errors::input(
             py,
             format!("inertia must be finite and > 0, got {inertia}"),
         ));
     }
-    Ok(satrise_sim::lyapunov::origin_rate_of(&gains.inner, inertia))
+    let rate = satrise_sim::lyapunov::origin_rate_of(&gains.inner, inertia);
+    if rate.is_finite() {
+        Ok(rate)
+    } else {
+        Err(errors::input(
+            py,
+            format!(
+                "the rate overflowed to {rate} although every input was finite (inertia = {inertia:e} out of range)"
+            ),
+        ))
+    }
 }
 
 /// The result of `design_gains`: gains satisfying (25)-(26) whose linearisation is Hurwitz on
@@ -454,41 +490,46 @@ impl Design {
 /// or when no gains make a joint's linearisation Hurwitz (the message names the joint and
 /// why); `ShapeError` for a bad `gamma1` shape.
 #[pyfunction]
-#[pyo3(signature = (
-    gamma1, *, m_lower, zeta_nd1, zeta_nd2, zeta=None, margin=1.5, gamma_a_fraction=0.5,
-    alpha1=None, alpha2=None, alpha3=None, gamma2=None, beta=None
-))]
+#[pyo3(
+    signature = (
+        gamma1, *, m_lower, zeta_nd1, zeta_nd2, zeta=None, margin=None, gamma_a_fraction=None,
+        alpha1=None, alpha2=None, alpha3=None, gamma2=None, beta=None
+    ),
+    text_signature = "(gamma1, *, m_lower, zeta_nd1, zeta_nd2, zeta=None, margin=1.5, \
+                      gamma_a_fraction=0.5, alpha1=None, alpha2=None, alpha3=None, gamma2=None, \
+                      beta=None)"
+)]
 #[allow(clippy::too_many_arguments)]
 pub fn design_gains(
     py: Python<'_>,
     gamma1: &Bound<'_, PyAny>,
-    m_lower: f64,
-    zeta_nd1: f64,
-    zeta_nd2: f64,
-    zeta: Option<f64>,
-    margin: f64,
-    gamma_a_fraction: f64,
-    alpha1: Option<f64>,
-    alpha2: Option<f64>,
-    alpha3: Option<f64>,
-    gamma2: Option<f64>,
-    beta: Option<f64>,
+    m_lower: &Bound<'_, PyAny>,
+    zeta_nd1: &Bound<'_, PyAny>,
+    zeta_nd2: &Bound<'_, PyAny>,
+    zeta: Option<&Bound<'_, PyAny>>,
+    margin: Option<&Bound<'_, PyAny>>,
+    gamma_a_fraction: Option<&Bound<'_, PyAny>>,
+    alpha1: Option<&Bound<'_, PyAny>>,
+    alpha2: Option<&Bound<'_, PyAny>>,
+    alpha3: Option<&Bound<'_, PyAny>>,
+    gamma2: Option<&Bound<'_, PyAny>>,
+    beta: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Design> {
     let g1 = if gamma1.is_instance_of::<PyList>() || gamma1.hasattr("__len__")? {
         convert::any_vector(py, gamma1, "gamma1", false)?
     } else {
-        DVector::from_element(1, gamma1.extract::<f64>()?)
+        DVector::from_element(1, convert::real(gamma1, "gamma1")?)
     };
     let spec = DesignSpec {
         bounds: bounds(py, m_lower, zeta_nd1, zeta_nd2)?,
-        zeta,
-        margin,
-        gamma_a_fraction,
-        alpha1,
-        alpha2,
-        alpha3,
-        gamma2,
-        beta,
+        zeta: convert::opt_real(zeta, "zeta")?,
+        margin: convert::opt_real(margin, "margin")?.unwrap_or(1.5),
+        gamma_a_fraction: convert::opt_real(gamma_a_fraction, "gamma_a_fraction")?.unwrap_or(0.5),
+        alpha1: convert::opt_real(alpha1, "alpha1")?,
+        alpha2: convert::opt_real(alpha2, "alpha2")?,
+        alpha3: convert::opt_real(alpha3, "alpha3")?,
+        gamma2: convert::opt_real(gamma2, "gamma2")?,
+        beta: convert::opt_real(beta, "beta")?,
     };
     let d = satrise_core::design_gains(g1, &spec).map_err(|e| errors::gain(py, e))?;
     Ok(Design {

@@ -12,6 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 
 use satrise_sim::any_plant::{AnyPlant, AnyWorkspace};
+use satrise_sim::forward_failure::{self, ForwardFailure};
 use satrise_sim::plant::Plant as _;
 use satrise_sim::robot::{self, ModelOptions, RobotError, UrdfPlant};
 use satrise_sim::scenario::PlantSpec;
@@ -66,6 +67,33 @@ impl Plant {
     }
 }
 
+/// The `InputError` of a plant method whose output `signal` overflowed from finite inputs
+/// (as the controller's `Overflow`): `gravity([-1e308, 5e-324, -1e308])` sums the angles to
+/// infinity, `energy([0, 0], [1e200, 0])` squares the rate.
+fn overflow(py: Python<'_>, method: &str, signal: &str) -> PyErr {
+    errors::input(
+        py,
+        format!(
+            "{method}: {signal} overflowed although every input was finite (inputs out of range)"
+        ),
+    )
+}
+
+/// `out` when every entry is finite, else [`overflow`].
+fn checked<'a, T>(
+    py: Python<'_>,
+    out: T,
+    values: impl IntoIterator<Item = &'a f64>,
+    method: &str,
+    signal: &str,
+) -> PyResult<T> {
+    if values.into_iter().all(|x| x.is_finite()) {
+        Ok(out)
+    } else {
+        Err(overflow(py, method, signal))
+    }
+}
+
 fn plant_error(py: Python<'_>, e: &satrise_sim::scenario::ScenarioError) -> PyErr {
     errors::input(py, e.to_string().replace("invalid scenario: ", ""))
 }
@@ -87,6 +115,7 @@ impl Plant {
         let q = self.vec(py, q, "q")?;
         let mut out = self.square();
         self.with_workspace(|ws| self.inner.mass_matrix(ws, &q, &mut out));
+        checked(py, (), out.iter(), "mass_matrix", "M(q)")?;
         Ok(convert::to_array2(py, &out))
     }
 
@@ -101,6 +130,7 @@ impl Plant {
         let qdot = self.vec(py, qdot, "qdot")?;
         let mut out = self.square();
         self.with_workspace(|ws| self.inner.mass_matrix_dot(ws, &q, &qdot, &mut out));
+        checked(py, (), out.iter(), "mass_matrix_dot", "Mdot(q, qdot)")?;
         Ok(convert::to_array2(py, &out))
     }
 
@@ -132,6 +162,7 @@ impl Plant {
             }
             Ok(())
         })?;
+        checked(py, (), out.iter(), "coriolis_matrix", "Vm(q, qdot)")?;
         Ok(convert::to_array2(py, &out))
     }
 
@@ -146,6 +177,7 @@ impl Plant {
         let qdot = self.vec(py, qdot, "qdot")?;
         let mut out = DVector::zeros(self.inner.dof());
         self.with_workspace(|ws| self.inner.coriolis_product(ws, &q, &qdot, &mut out));
+        checked(py, (), out.iter(), "coriolis_product", "Vm(q, qdot) qdot")?;
         Ok(convert::to_array1(py, &out))
     }
 
@@ -158,6 +190,7 @@ impl Plant {
         let q = self.vec(py, q, "q")?;
         let mut out = DVector::zeros(self.inner.dof());
         self.with_workspace(|ws| self.inner.gravity(ws, &q, &mut out));
+        checked(py, (), out.iter(), "gravity", "G(q)")?;
         Ok(convert::to_array1(py, &out))
     }
 
@@ -170,6 +203,7 @@ impl Plant {
         let qdot = self.vec(py, qdot, "qdot")?;
         let mut out = DVector::zeros(self.inner.dof());
         self.inner.friction(&qdot, &mut out);
+        checked(py, (), out.iter(), "friction", "F(qdot)")?;
         Ok(convert::to_array1(py, &out))
     }
 
@@ -188,6 +222,7 @@ impl Plant {
         self.with_workspace(|ws| {
             self.inner.inverse_dynamics(ws, &q, &qdot, &qddot, &mut out);
         });
+        checked(py, (), out.iter(), "inverse_dynamics", "tau")?;
         Ok(convert::to_array1(py, &out))
     }
 
@@ -204,13 +239,32 @@ impl Plant {
         let qdot = self.vec(py, qdot, "qdot")?;
         let tau = self.vec(py, tau, "tau")?;
         let mut out = DVector::zeros(self.inner.dof());
-        if self.with_workspace(|ws| self.inner.forward_dynamics(ws, &q, &qdot, &tau, &mut out)) {
-            Ok(convert::to_array1(py, &out))
-        } else {
-            Err(errors::input(
+        let why = self.with_workspace(|ws| {
+            if self.inner.forward_dynamics(ws, &q, &qdot, &tau, &mut out) {
+                None
+            } else {
+                let zero = DVector::zeros(q.len());
+                Some(forward_failure::diagnose(
+                    &self.inner,
+                    ws,
+                    &q,
+                    &qdot,
+                    &tau,
+                    &zero,
+                ))
+            }
+        });
+        match why {
+            None => Ok(convert::to_array1(py, &out)),
+            Some(ForwardFailure::NotPositiveDefinite) => Err(errors::input(
                 py,
-                "M(q) is not positive definite: forward dynamics is undefined",
-            ))
+                "forward_dynamics: M(q) is not positive definite: forward dynamics is undefined",
+            )),
+            Some(f) => Err(overflow(
+                py,
+                "forward_dynamics",
+                errors::python_signal(f.signal()),
+            )),
         }
     }
 
@@ -223,7 +277,8 @@ impl Plant {
     ) -> PyResult<f64> {
         let q = self.vec(py, q, "q")?;
         let qdot = self.vec(py, qdot, "qdot")?;
-        Ok(self.with_workspace(|ws| self.inner.energy(ws, &q, &qdot)))
+        let e = self.with_workspace(|ws| self.inner.energy(ws, &q, &qdot));
+        checked(py, e, [&e], "energy", "the energy")
     }
 
     fn __repr__(&self) -> String {
@@ -266,13 +321,21 @@ impl TwoLinkArm {
     #[pyo3(signature = (*, p1=None, p2=None, p3=None, fd=None, fs=None, friction_sharpness=None))]
     fn py_new(
         py: Python<'_>,
-        p1: Option<f64>,
-        p2: Option<f64>,
-        p3: Option<f64>,
-        fd: Option<[f64; 2]>,
-        fs: Option<[f64; 2]>,
-        friction_sharpness: Option<f64>,
+        p1: Option<&Bound<'_, PyAny>>,
+        p2: Option<&Bound<'_, PyAny>>,
+        p3: Option<&Bound<'_, PyAny>>,
+        fd: Option<&Bound<'_, PyAny>>,
+        fs: Option<&Bound<'_, PyAny>>,
+        friction_sharpness: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyClassInitializer<Self>> {
+        let (p1, p2, p3) = (
+            convert::opt_real(p1, "p1")?,
+            convert::opt_real(p2, "p2")?,
+            convert::opt_real(p3, "p3")?,
+        );
+        let fd = convert::opt_array::<2>(py, fd, "fd")?;
+        let fs = convert::opt_array::<2>(py, fs, "fs")?;
+        let friction_sharpness = convert::opt_real(friction_sharpness, "friction_sharpness")?;
         if let Some(k) = friction_sharpness {
             if !(k.is_finite() && k >= 0.0) {
                 return Err(errors::input(
@@ -308,15 +371,25 @@ impl Pendulum {
     /// Raises `InputError` unless `length > 0`, `mass > 0`, friction is finite and `>= 0`
     /// and gravity is finite.
     #[new]
-    #[pyo3(signature = (length, mass, *, viscous=0.0, coulomb=0.0, gravity=9.81))]
+    #[pyo3(
+        signature = (length, mass, *, viscous=None, coulomb=None, gravity=None),
+        text_signature = "(length, mass, *, viscous=0.0, coulomb=0.0, gravity=9.81)"
+    )]
     fn py_new(
         py: Python<'_>,
-        length: f64,
-        mass: f64,
-        viscous: f64,
-        coulomb: f64,
-        gravity: f64,
+        length: &Bound<'_, PyAny>,
+        mass: &Bound<'_, PyAny>,
+        viscous: Option<&Bound<'_, PyAny>>,
+        coulomb: Option<&Bound<'_, PyAny>>,
+        gravity: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyClassInitializer<Self>> {
+        let (length, mass) = (
+            convert::real(length, "length")?,
+            convert::real(mass, "mass")?,
+        );
+        let viscous = convert::opt_real(viscous, "viscous")?.unwrap_or(0.0);
+        let coulomb = convert::opt_real(coulomb, "coulomb")?.unwrap_or(0.0);
+        let gravity = convert::opt_real(gravity, "gravity")?.unwrap_or(9.81);
         if !(viscous.is_finite() && viscous >= 0.0 && coulomb.is_finite() && coulomb >= 0.0) {
             return Err(errors::input(
                 py,
@@ -413,12 +486,13 @@ impl NLinkArm {
     /// "viscous": N m s, "coulomb": N m}` or tuples `(length, mass[, viscous, coulomb])`;
     /// `gravity` in m/s^2. Raises `InputError` for an empty list or a bad link.
     #[new]
-    #[pyo3(signature = (links, *, gravity=9.81))]
+    #[pyo3(signature = (links, *, gravity=None), text_signature = "(links, *, gravity=9.81)")]
     fn py_new(
         py: Python<'_>,
         links: &Bound<'_, PyAny>,
-        gravity: f64,
+        gravity: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyClassInitializer<Self>> {
+        let gravity = convert::opt_real(gravity, "gravity")?.unwrap_or(9.81);
         let list: Vec<Bound<'_, PyAny>> =
             if links.is_instance_of::<PyList>() || links.is_instance_of::<PyTuple>() {
                 links.try_iter()?.collect::<PyResult<_>>()?
@@ -455,9 +529,11 @@ fn options(
     py: Python<'_>,
     actuated: Option<Vec<String>>,
     locked: Option<BTreeMap<String, f64>>,
-    gravity: Option<[f64; 3]>,
-    friction_sharpness: Option<f64>,
+    gravity: Option<&Bound<'_, PyAny>>,
+    friction_sharpness: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<ModelOptions> {
+    let gravity = convert::opt_array::<3>(py, gravity, "gravity")?;
+    let friction_sharpness = convert::opt_real(friction_sharpness, "friction_sharpness")?;
     let mut o = ModelOptions {
         actuated,
         locked: locked.unwrap_or_default().into_iter().collect(),
@@ -470,10 +546,11 @@ fn options(
         o.gravity = g.into();
     }
     if let Some(k) = friction_sharpness {
-        if !(k.is_finite() && k >= 0.0) {
+        // A URDF robot's Coulomb term is fs tanh(k q'): k = 0 would remove it silently.
+        if !(k.is_finite() && k > 0.0) {
             return Err(errors::input(
                 py,
-                format!("friction_sharpness must be finite and >= 0, got {k}"),
+                format!("friction_sharpness must be finite and > 0, got {k}"),
             ));
         }
         o.friction_sharpness = k;
@@ -510,8 +587,8 @@ impl UrdfRobot {
         path: PathBuf,
         actuated: Option<Vec<String>>,
         locked: Option<BTreeMap<String, f64>>,
-        gravity: Option<[f64; 3]>,
-        friction_sharpness: Option<f64>,
+        gravity: Option<&Bound<'_, PyAny>>,
+        friction_sharpness: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Py<Self>> {
         let o = options(py, actuated, locked, gravity, friction_sharpness)?;
         let init = urdf_robot(UrdfPlant::from_urdf_file(&path, &o), py)?;
@@ -526,8 +603,8 @@ impl UrdfRobot {
         xml: &str,
         actuated: Option<Vec<String>>,
         locked: Option<BTreeMap<String, f64>>,
-        gravity: Option<[f64; 3]>,
-        friction_sharpness: Option<f64>,
+        gravity: Option<&Bound<'_, PyAny>>,
+        friction_sharpness: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Py<Self>> {
         let o = options(py, actuated, locked, gravity, friction_sharpness)?;
         let init = urdf_robot(UrdfPlant::from_urdf_str(xml, &o), py)?;
@@ -599,6 +676,7 @@ impl UrdfRobot {
                 return Err(errors::input(py, "not a URDF robot"));
             };
             robot::rnea(model, data, &q, &qdot, &qddot).map_err(|e| errors::robot(py, &e))?;
+            checked(py, (), data.tau().iter(), "rnea", "tau")?;
             Ok(convert::to_array1(py, data.tau()))
         })
     }

@@ -68,7 +68,8 @@ CASES: list[tuple[str, Callable[[], Any], type[BaseException], str]] = [
     ("M not positive definite", lambda: ctrl_update(M=[[1.0, 0.0], [0.0, -1.0]]), satrise.InputError, "M is not positive definite"),
     ("dt zero", lambda: ctrl_update(dt=0.0), satrise.InputError, "dt must be finite and > 0"),
     ("dt nan", lambda: ctrl_update(dt=float("nan")), satrise.InputError, "dt contains a non-finite value (NaN or infinity)"),
-    ("dt string", lambda: ctrl_update(dt="fast"), TypeError, "must be real number, not str"),
+    ("dt string", lambda: ctrl_update(dt="fast"), TypeError, "dt must be a real number, got str"),
+    ("dt numeric string", lambda: ctrl_update(dt="0.001"), TypeError, "dt must be a real number, got str"),
     ("unknown law", lambda: satrise.Controller(G, law="printed"), satrise.InputError, 'law must be "derived" or "as_printed", got "printed"'),
     # plants
     ("two-link M not PD", lambda: satrise.TwoLinkArm(p1=0.1), satrise.InputError, "plant: two_link needs p1, p2, p3 > 0 with p1 p2 > (p2 + p3)^2 (M positive definite) and friction >= 0"),
@@ -112,6 +113,35 @@ CASES: list[tuple[str, Callable[[], Any], type[BaseException], str]] = [
     ("gains dof negative", lambda: satrise.Gains(6, 1, 40, 30.0, 40, 26, dof=-1), satrise.ShapeError, "dof must be an int from 1 to 100000, got -1"),
     ("scenario dict containing itself", lambda: satrise.simulate(_self_referencing()), satrise.ScenarioError, "nested deeper than 64 levels (a dict or list that contains itself?)"),
     ("scenario list containing itself", lambda: satrise.simulate(**{"simulation.q0": _self_list()}), satrise.ScenarioError, "nested deeper than 64 levels"),
+    # wrong types name their argument (issue 13)
+    ("gains alpha1 string", lambda: satrise.Gains("6", 1, 40, 30.0, 40, 26, dof=2), TypeError, "alpha1 must be a real number, got str"),
+    ("gains beta None", lambda: satrise.Gains(6, 1, 40, 30.0, 40, None, dof=2), TypeError, "beta must be a real number, got NoneType"),
+    ("design gamma1 None", lambda: satrise.design_gains(None, m_lower=0.1, zeta_nd1=1.0, zeta_nd2=1.0), TypeError, "gamma1 must be a real number, got NoneType"),
+    ("design m_lower string", lambda: satrise.design_gains([30.0], m_lower="0.1", zeta_nd1=1.0, zeta_nd2=1.0), TypeError, "m_lower must be a real number, got str"),
+    ("design margin string", lambda: satrise.design_gains([30.0], m_lower=0.1, zeta_nd1=1.0, zeta_nd2=1.0, margin="2"), TypeError, "margin must be a real number, got str"),
+    ("conditions zeta list", lambda: satrise.check_conditions(G, m_lower=0.1, zeta_nd1=1.0, zeta_nd2=1.0, zeta=[0.3]), TypeError, "zeta must be a real number, got list"),
+    ("origin rate inertia string", lambda: satrise.lyapunov_origin_rate(G, "1"), TypeError, "inertia must be a real number, got str"),
+    ("two-link fd too short", lambda: satrise.TwoLinkArm(fd=(1.0,)), satrise.ShapeError, "fd must have shape (2,), got (1,)"),
+    ("two-link fs string", lambda: satrise.TwoLinkArm(fs="ab"), satrise.InputError, "fs must be an array of real numbers (float64), got dtype <U2"),
+    ("two-link p1 string", lambda: satrise.TwoLinkArm(p1="3"), TypeError, "p1 must be a real number, got str"),
+    ("pendulum length string", lambda: satrise.Pendulum("1", 1.0), TypeError, "length must be a real number, got str"),
+    ("n-link gravity string", lambda: satrise.NLinkArm([(1.0, 1.0)], gravity="g"), TypeError, "gravity must be a real number, got str"),
+    ("urdf gravity too short", lambda: satrise.UrdfRobot.from_string(URDF, gravity=(0.0, 0.0)), satrise.ShapeError, "gravity must have shape (3,), got (2,)"),
+    ("urdf friction sharpness zero", lambda: satrise.UrdfRobot.from_string(URDF, friction_sharpness=0.0), satrise.InputError, "friction_sharpness must be finite and > 0, got 0"),
+    ("scenario plant.fd too short", lambda: satrise.simulate(**{"plant.fd": [1.0]}), satrise.ScenarioError, "plant.fd: has 1 entries, the two-link arm has 2 joints"),
+    ("scenario plant.fs wrong type", lambda: satrise.simulate(**{"plant.fs": "x"}), satrise.ScenarioError, "plant.fs: invalid type"),
+    ("scenario urdf friction sharpness zero", lambda: satrise.simulate(**{"plant.urdf": True, "plant.friction_sharpness": 0.0}), satrise.ScenarioError, "plant.friction_sharpness: must be finite and > 0"),
+    ("baseline limit negative", lambda: satrise.compare(**{"baselines": [{"kind": "rise", "ks": 100.0, "alpha1": 10.0, "alpha2": 10.0, "beta": 10.0, "limit": [-1.0, 8.0]}]}), satrise.ScenarioError, "invalid scenario: baselines[0]: limit must be > 0"),
+    ("baseline limit length", lambda: satrise.compare(**{"baselines": [{"kind": "pd_feedforward", "kp": 1.0, "kd": 1.0, "limit": [1.0]}]}), satrise.ScenarioError, "invalid scenario: baselines[0].limit: has 1 entries"),
+    ("second baseline key missing", lambda: satrise.compare(**{"baselines": [{"kind": "computed_torque", "kp": 1.0, "kd": 1.0, "limit": 1.0}, {"kind": "rise", "ks": 1.0, "alpha1": 1.0, "alpha2": 1.0}]}), satrise.ScenarioError, "invalid scenario: baselines[1].beta: is required for kind = rise"),
+    # finite inputs whose outputs overflow (issue 13)
+    ("origin rate overflow", lambda: satrise.lyapunov_origin_rate(G, 1e308), satrise.InputError, "overflowed to NaN although every input was finite (inertia = 1e308 out of range)"),
+    ("n-link gravity overflow", lambda: satrise.NLinkArm([(1.0, 1.0)] * 3).gravity([-1e308, 5e-324, -1e308]), satrise.InputError, "gravity: G(q) overflowed although every input was finite"),
+    ("two-link energy overflow", lambda: satrise.TwoLinkArm().energy([0.0, 0.0], [1e200, 0.0]), satrise.InputError, "energy: the energy overflowed although every input was finite"),
+    ("two-link acceleration overflow", lambda: satrise.TwoLinkArm().forward_dynamics(Z, Z, [1e308, 1e308]), satrise.InputError, "forward_dynamics: qddot overflowed although every input was finite"),
+    ("two-link Coriolis overflow", lambda: satrise.TwoLinkArm().forward_dynamics([0.0, 1.0], [1e200, 0.0], Z), satrise.InputError, "forward_dynamics: Vm(q, qdot) qdot + F(qdot) overflowed"),
+    ("pendulum friction overflow", lambda: satrise.Pendulum(1.0, 1.0, viscous=10.0).friction([1e308]), satrise.InputError, "friction: F(qdot) overflowed"),
+    ("two-link inverse dynamics overflow", lambda: satrise.TwoLinkArm().inverse_dynamics(Z, Z, [1e308, 1e308]), satrise.InputError, "inverse_dynamics: tau overflowed"),
     ("sweep scenarios not a list", lambda: satrise.sweep("x.toml"), satrise.InputError, "scenarios must be a list, got str"),
     ("sweep grid not a list", lambda: satrise.sweep(grid={"controller.beta": 1.0}), satrise.InputError, "must be a list of values, got float"),
 ]
@@ -148,3 +178,23 @@ def test_random_garbage_never_panics(tmp_path: Path) -> None:
                 f(*args)
             except (satrise.SatriseError, TypeError):
                 pass
+
+
+def test_diverged_runs_name_the_signal_that_overflowed() -> None:
+    """Every non-finite acceleration was reported as "M(q) is not finite"."""
+    cases = [
+        ({"simulation.qdot0": [1e10, 0.0]}, "Vm(q, qdot) qdot + F(qdot)", "Vm(q, q') q' + F(q') is not finite"),
+        ({"disturbance.joints": [[{"kind": "constant", "amplitude": 1e308}, {"kind": "constant", "amplitude": 1e308}], []]}, "d(t)", "d(t) is not finite"),
+    ]
+    for overrides, signal, message in cases:
+        with pytest.raises(satrise.SimulationError, match=re.escape(message)) as info:
+            satrise.simulate(**overrides, **{"simulation.duration": 1.0})
+        assert info.value.signal == signal, overrides
+        assert info.value.t is not None and 0.0 <= info.value.t <= 1.0
+
+
+def test_overflowing_metrics_are_an_error() -> None:
+    """q0 = [1e200, -1e200] ran and reported rms_e1 = inf as a number."""
+    with pytest.raises(satrise.SimulationError, match=re.escape("the run's metric rms_e1 overflowed although every input was finite")) as info:
+        satrise.simulate(**{"simulation.q0": [1e200, -1e200], "simulation.duration": 0.1})
+    assert info.value.signal == "rms_e1"
