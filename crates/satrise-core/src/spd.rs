@@ -39,10 +39,13 @@ where
     }
     // A safe range for the unscaled factorisation: products of two entries neither overflow
     // nor underflow to denormals. f64 eps = 2^-52, f32 eps = 2^-23.
-    let two: T = T::one() + T::one();
     let wide = T::default_epsilon() < nalgebra::convert(1e-10);
-    let exponent: T = nalgebra::convert(if wide { 200.0 } else { 40.0 });
-    let hi = two.powf(exponent);
+    // 2^200 (f64) or 2^40 (f32), exact; a constant rather than `powf` on every update.
+    let hi: T = nalgebra::convert(if wide {
+        1.606_938_044_258_990_3e60
+    } else {
+        1_099_511_627_776.0
+    });
     let lo = T::one() / hi;
     if max_abs >= lo && max_abs <= hi {
         work.copy_from(m);
