@@ -29,7 +29,9 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run a scenario (the embedded default without a file); print a summary, write
-    /// `log.csv`, `monitor.csv` (V_L and P) and SVG plots.
+    /// `log.csv`, `monitor.csv` (V_L and P), `metrics.json` (the metrics and the monitor's
+    /// verdicts), `scenario.toml` (the scenario as run: `satrise run DIR/scenario.toml`
+    /// reproduces it) and SVG plots.
     Run {
         /// A scenario TOML file (default: the embedded default scenario).
         scenario: Option<PathBuf>,
@@ -146,9 +148,15 @@ pub fn main_with_cancel<I: IntoIterator<Item = String>>(
 ) -> i32 {
     let cli = match Cli::try_parse_from(std::iter::once("satrise".to_string()).chain(args)) {
         Ok(c) => c,
-        Err(e) => {
+        // --help and --version are "errors" that go to stdout with exit 0, as clap's own
+        // `parse` does; usage errors go to stderr with exit 2.
+        Err(e) if e.use_stderr() => {
             let _ = write!(err, "{e}");
-            return if e.use_stderr() { 2 } else { 0 };
+            return 2;
+        }
+        Err(e) => {
+            let _ = write!(out, "{e}");
+            return 0;
         }
     };
     let result = match cli.command {
@@ -269,6 +277,7 @@ fn run(
         .build(&base)
         .map_err(|e: ScenarioError| e.to_string())?;
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let resolved = write_resolved(&scenario, &base, dir)?;
     let ext = match format {
         LogFormat::Csv => "csv",
         LogFormat::Npy => "npy",
@@ -310,10 +319,17 @@ fn run(
     let wall = started.elapsed().as_secs_f64();
     let _ = writeln!(err, "simulated {} s in {wall:.3} s", built.options.duration);
     let result = SimResult::from_parts(report, sink.1.inner);
-    let mut written = vec![csv];
+    let mut written = vec![resolved, csv];
     if monitor {
         written.push(mon_csv);
     }
+    let json = dir.join("metrics.json");
+    std::fs::write(
+        &json,
+        format!("{:#}\n", crate::run_files::metrics_json(&name, &result)),
+    )
+    .map_err(|e| format!("cannot write {}: {e}", json.display()))?;
+    written.push(json);
     let plots = write_plots(&result, dir)?;
     bar(1.0);
     let _ = write!(out, "{}", summary(&name, &result));
@@ -324,6 +340,25 @@ fn run(
         let _ = writeln!(out, "wrote {}", p.display());
     }
     Ok(())
+}
+
+/// Writes `scenario.toml` in `dir`: the scenario with its paths made absolute, so that
+/// `satrise run DIR/scenario.toml` runs it again from anywhere.
+fn write_resolved(scenario: &Scenario, base: &Path, dir: &Path) -> Result<PathBuf, String> {
+    let base = if base.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        base
+    };
+    let base =
+        std::path::absolute(base).map_err(|e| format!("cannot resolve {}: {e}", base.display()))?;
+    let text = scenario
+        .resolved(&base)
+        .to_toml()
+        .map_err(|e| e.to_string())?;
+    let p = dir.join("scenario.toml");
+    std::fs::write(&p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+    Ok(p)
 }
 
 /// The number of samples a built scenario will log (0 when its options are invalid: the run

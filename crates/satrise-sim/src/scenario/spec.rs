@@ -3,12 +3,12 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use super::{DEFAULT_SCENARIO, ScenarioError};
 
 /// A whole scenario.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// The true plant.
@@ -59,7 +59,7 @@ fn plant_fs<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, 
 }
 
 /// A plant, by kind.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum PlantSpec {
     /// The two-link arm; every parameter defaults to the literature's value.
@@ -124,7 +124,7 @@ pub enum PlantSpec {
 }
 
 /// One link of an n-link arm.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct LinkSpec {
     /// m.
@@ -140,7 +140,7 @@ pub struct LinkSpec {
 }
 
 /// The controller's model.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelSpec {
     /// A different plant as the model (default: the true plant).
@@ -164,7 +164,7 @@ fn one() -> f64 {
 }
 
 /// One number for all joints or one per joint.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(untagged)]
 pub enum PerJoint {
     /// The same for every joint.
@@ -175,7 +175,7 @@ pub enum PerJoint {
 
 /// A controller, chosen by `kind` (default `satrise`). Each kind reads its own keys; a key
 /// another kind uses is an error naming it.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSpec {
     /// "satrise" (default), "rise", "pd_feedforward", "saturated_pd" or "computed_torque".
@@ -212,7 +212,7 @@ pub struct ControllerSpec {
 }
 
 /// The controller kinds.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ControllerKind {
     /// Saturated RISE.
@@ -242,7 +242,7 @@ impl ControllerKind {
 }
 
 /// The law's name in scenario files.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LawSpec {
     /// [`satrise_core::Law::Derived`].
@@ -253,7 +253,7 @@ pub enum LawSpec {
 }
 
 /// Per-joint desired trajectories.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrajectorySpec {
     /// One per joint.
@@ -261,7 +261,7 @@ pub struct TrajectorySpec {
 }
 
 /// One joint's trajectory.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum JointTrajectorySpec {
     /// `offset + amplitude sin(omega t + phase) (1 - exp(-start_rate t^3))`.
@@ -299,7 +299,7 @@ pub enum JointTrajectorySpec {
 }
 
 /// Per-joint disturbances.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct DisturbanceSpec {
     /// One list of terms per joint (summed).
@@ -308,7 +308,7 @@ pub struct DisturbanceSpec {
 }
 
 /// One smooth disturbance term, N m.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum TermSpec {
     /// A bias.
@@ -347,7 +347,7 @@ pub enum TermSpec {
 }
 
 /// The run.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationSpec {
     /// s.
@@ -383,7 +383,7 @@ pub struct SimulationSpec {
 }
 
 /// The true plant's integrator.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum EngineSpec {
     /// Our RK4 on our own rigid-body dynamics.
@@ -402,7 +402,7 @@ fn yes() -> bool {
 }
 
 /// The control mode's name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ModeSpec {
     /// Sampled with zero-order hold.
@@ -413,7 +413,7 @@ pub enum ModeSpec {
 }
 
 /// Measurement effects.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SensorSpec {
     /// rad.
@@ -435,7 +435,7 @@ pub struct SensorSpec {
 }
 
 /// Velocity source's name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum VelocitySpec {
     /// Measured (true plus noise).
@@ -446,7 +446,7 @@ pub enum VelocitySpec {
 }
 
 /// Metric windows.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct MetricsSpec {
     /// Start of the tracking window, s (default: the last third).
@@ -482,5 +482,41 @@ impl Scenario {
     /// Never in practice (the embedded file is tested).
     pub fn default_scenario() -> Result<Self, ScenarioError> {
         Self::from_toml(DEFAULT_SCENARIO)
+    }
+
+    /// The same scenario with its relative paths (URDF files of the plant and the model)
+    /// joined to `base`, so that it runs the same from any directory: what `satrise run`
+    /// writes as `scenario.toml`.
+    ///
+    /// # Example
+    /// ```
+    /// use satrise_sim::scenario::Scenario;
+    /// let s = Scenario::default_scenario()?;
+    /// let again = Scenario::from_toml(&s.resolved(std::path::Path::new("/tmp")).to_toml()?)?;
+    /// assert_eq!(again, s);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn resolved(&self, base: &Path) -> Self {
+        let resolve = |p: &mut PlantSpec| {
+            if let PlantSpec::Urdf { path, .. } = p {
+                *path = base.join(&*path).display().to_string();
+            }
+        };
+        let mut s = self.clone();
+        resolve(&mut s.plant);
+        if let Some(p) = s.model.plant.as_mut() {
+            resolve(p);
+        }
+        s
+    }
+
+    /// The scenario as TOML, every default written out; [`Scenario::from_toml`] reads it
+    /// back to an equal scenario.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Parse`] if a value has no TOML form.
+    pub fn to_toml(&self) -> Result<String, ScenarioError> {
+        toml::to_string(self).map_err(|e| ScenarioError::Parse(e.to_string()))
     }
 }
