@@ -21,8 +21,11 @@ page=docs/comparison.md
     echo "far e1 passes zero against its initial sign); settling (first time after which max |e1_i|"
     echo "stays within 2 % of the initial error, at least 1e-3 rad); the controller's own command and"
     echo "the applied torque over the limit (a ratio above 1 means the clamp cut the command); share"
-    echo "of samples near the limit (>= 95 %); control energy; samples whose command exceeded the"
-    echo "limit (bound violations; zero for SatRISE by construction)."
+    echo "of samples near the limit (>= 95 %); control energy; torque smoothness per joint (joint 0 /"
+    echo "joint 1 / ...) over the same window: total variation of the applied torque per second, RMS"
+    echo "of its sampled rate du/dt, and the share of its power above 50 Hz (2nd-order Butterworth"
+    echo "high-pass; the mean torque counts in the total); samples whose command exceeded the limit"
+    echo "(bound violations; zero for SatRISE by construction). The baselines' gains are hand-tuned."
     for s in default large_offset_tight_limits aggressive_trajectory model_mismatch measurement_noise; do
         file=crates/satrise-sim/scenarios/$s.toml
         "$bin" compare "$file" --out "$out/$s" > /dev/null

@@ -47,20 +47,41 @@ fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict
     d.set_item("control_energy", m.control_energy)?;
     d.set_item("bound_violations", m.bound_violations)?;
     d.set_item("samples", m.samples)?;
+    d.set_item("smoothness_cutoff", m.smoothness_cutoff)?;
     for (name, v) in per_joint_metrics(m) {
         d.set_item(name, convert::slice_array(py, v))?;
     }
     Ok(d)
 }
 
-fn per_joint_metrics(m: &Metrics) -> [(&'static str, &[f64]); 5] {
-    [
-        ("rms_e1_joint", &m.rms_e1_joint),
-        ("max_e1_joint", &m.max_e1_joint),
-        ("max_u", &m.max_u),
-        ("max_u_commanded", &m.max_u_commanded),
-        ("limit", &m.limit),
-    ]
+/// The per-joint metrics' names, in the order of [`per_joint_metrics`].
+const PER_JOINT_METRICS: [&str; 8] = [
+    "rms_e1_joint",
+    "max_e1_joint",
+    "max_u",
+    "max_u_commanded",
+    "limit",
+    "torque_variation",
+    "torque_rate_rms",
+    "torque_high_share",
+];
+
+fn per_joint_metrics(m: &Metrics) -> [(&'static str, &[f64]); 8] {
+    let values: [&[f64]; 8] = [
+        &m.rms_e1_joint,
+        &m.max_e1_joint,
+        &m.max_u,
+        &m.max_u_commanded,
+        &m.limit,
+        &m.torque_variation,
+        &m.torque_rate_rms,
+        &m.torque_high_share,
+    ];
+    let mut out = [("", &[][..]); 8];
+    for ((o, name), v) in out.iter_mut().zip(PER_JOINT_METRICS).zip(values) {
+        *o = (name, v);
+    }
+    out
 }
 
 fn monitor_dict<'py>(py: Python<'py>, r: &MonitorReport) -> PyResult<Bound<'py, PyDict>> {
@@ -213,6 +234,19 @@ impl SimResult {
     fn summary(&self, name: &str) -> String {
         satrise_sim::cli::summary(name, &self.inner)
     }
+    /// The log as a pandas DataFrame, one column per column of `log.csv` (`t`, `q_0`, ...);
+    /// ImportError naming the extra `satrise[pandas]` without pandas.
+    fn to_pandas<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        display(slf.as_any(), "sim_result_frame")
+    }
+    /// The metrics as an HTML table (Jupyter).
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        display(slf.as_any(), "sim_result_html")
+    }
+    /// The metrics as a Markdown table.
+    fn _repr_markdown_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        display(slf.as_any(), "sim_result_markdown")
+    }
     fn __len__(&self) -> usize {
         self.inner.log.len()
     }
@@ -230,6 +264,14 @@ impl SimResult {
             m.saturation_share
         )
     }
+}
+
+/// `satrise._display.<function>(obj)`: the tables and frames are pure Python.
+fn display<'py>(obj: &Bound<'py, PyAny>, function: &str) -> PyResult<Bound<'py, PyAny>> {
+    obj.py()
+        .import("satrise._display")?
+        .getattr(function)?
+        .call1((obj,))
 }
 
 /// Runs one built scenario for `simulate`: memory sink, cancellable, progress in samples.
@@ -583,7 +625,7 @@ fn table<'py>(
             .map(|r| r.as_ref().map_or(f64::NAN, |r| f(&r.report.metrics)))
             .collect()
     };
-    let scalar: [(&str, &Column); 9] = [
+    let scalar: [(&str, &Column); 10] = [
         ("rms_e1", &|m| m.rms_e1),
         ("max_e1", &|m| m.max_e1),
         ("max_e1_overall", &|m| m.max_e1_overall),
@@ -593,6 +635,7 @@ fn table<'py>(
         ("control_energy", &|m| m.control_energy),
         ("bound_violations", &|m| m.bound_violations as f64),
         ("samples", &|m| m.samples as f64),
+        ("smoothness_cutoff", &|m| m.smoothness_cutoff),
     ];
     for (name, f) in scalar {
         out.set_item(name, PyArray1::from_vec(py, ok(f)))?;
@@ -603,16 +646,7 @@ fn table<'py>(
         .max()
         .unwrap_or(0);
     for j in 0..dof {
-        for (k, name) in [
-            "rms_e1_joint",
-            "max_e1_joint",
-            "max_u",
-            "max_u_commanded",
-            "limit",
-        ]
-        .iter()
-        .enumerate()
-        {
+        for (k, name) in PER_JOINT_METRICS.iter().enumerate() {
             let col = ok(&|m| {
                 per_joint_metrics(m)
                     .get(k)

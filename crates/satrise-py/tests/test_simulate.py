@@ -170,3 +170,21 @@ def test_summary_names_the_saturation_threshold_used() -> None:
     assert r.metrics["saturation_threshold"] == 0.9
     assert "time near saturation (>= 90%)" in r.summary()
     assert "(>= 95%)" in satrise.simulate(None, **{"simulation.duration": 1.0}).summary()
+
+
+def test_torque_smoothness_metrics_in_simulate_and_sweep() -> None:
+    import numpy as np
+
+    r = satrise.simulate(None, **{"simulation.duration": 3.0, "simulation.monitor": False})
+    m = r.metrics
+    assert m["smoothness_cutoff"] == 50.0
+    for key in ("torque_variation", "torque_rate_rms", "torque_high_share"):
+        v = np.asarray(m[key])
+        assert v.shape == (2,) and np.all(np.isfinite(v)) and np.all(v >= 0), key
+    assert np.all(np.asarray(m["torque_high_share"]) <= 1.0)
+    # The sampled sgn term chatters: the torque travels far more than the trajectory needs.
+    assert m["torque_variation"][0] > 50.0
+    table = satrise.sweep(base=None, grid={"controller.beta": [10.0, 26.0], "simulation.duration": [3.0]})
+    assert table["torque_variation_0"].shape == (2,)
+    # A larger beta chatters more.
+    assert table["torque_variation_0"][1] > table["torque_variation_0"][0]

@@ -152,11 +152,27 @@ fn ratio(max: &[f64], limit: &[f64]) -> f64 {
 pub fn table(rows: &[CompareRow]) -> String {
     let mut s = String::new();
     let window = rows.first().map_or(0.0, |r| r.result.metrics.window_start);
+    let cutoff = rows
+        .first()
+        .map_or(0.0, |r| r.result.metrics.smoothness_cutoff);
+    // Per-joint values joined, e.g. `412 / 35.1`.
+    let joined = |v: &[f64], pct: bool| {
+        v.iter()
+            .map(|x| {
+                if pct {
+                    format!("{:.2}%", 100.0 * x)
+                } else {
+                    format!("{x:.3}")
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(" / ")
+    };
     let _ = writeln!(
         s,
-        "| controller | RMS e1 after {window:.1} s (rad) | max e1 after {window:.1} s (rad) | overshoot (rad) | settling (s) | max cmd / limit | max applied / limit | time near limit | energy (N^2 m^2 s) | bound violations |"
+        "| controller | RMS e1 after {window:.1} s (rad) | max e1 after {window:.1} s (rad) | overshoot (rad) | settling (s) | max cmd / limit | max applied / limit | time near limit | energy (N^2 m^2 s) | torque variation (N m/s) | RMS du/dt (N m/s) | power above {cutoff:.0} Hz | bound violations |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         let m = &r.result.metrics;
         let settle = r
@@ -164,7 +180,7 @@ pub fn table(rows: &[CompareRow]) -> String {
             .map_or_else(|| "never".to_string(), |t| format!("{t:.3}"));
         let _ = writeln!(
             s,
-            "| {} | {:.3e} | {:.3e} | {:.3e} | {} | {:.3} | {:.3} | {:.2}% | {:.1} | {} |",
+            "| {} | {:.3e} | {:.3e} | {:.3e} | {} | {:.3} | {:.3} | {:.2}% | {:.1} | {} | {} | {} | {} |",
             r.name,
             m.rms_e1,
             m.max_e1,
@@ -174,6 +190,9 @@ pub fn table(rows: &[CompareRow]) -> String {
             ratio(&m.max_u, &m.limit),
             100.0 * m.saturation_share,
             m.control_energy,
+            joined(&m.torque_variation, false),
+            joined(&m.torque_rate_rms, false),
+            joined(&m.torque_high_share, true),
             m.bound_violations
         );
     }
@@ -192,12 +211,13 @@ pub fn table(rows: &[CompareRow]) -> String {
     };
     let _ = writeln!(
         s,
-        "\nLowest RMS e1: {}; lowest max e1: {}; least overshoot: {}; fastest settling: {}; least energy: {}.",
+        "\nLowest RMS e1: {}; lowest max e1: {}; least overshoot: {}; fastest settling: {}; least energy: {}; smoothest torque (total variation over joints): {}.",
         best(&|r| r.result.metrics.rms_e1),
         best(&|r| r.result.metrics.max_e1),
         best(&|r| r.overshoot),
         best(&|r| r.settling_time.unwrap_or(f64::INFINITY)),
         best(&|r| r.result.metrics.control_energy),
+        best(&|r| r.result.metrics.torque_variation.iter().sum()),
     );
     s
 }

@@ -49,5 +49,6 @@ pub mod robot;
 pub mod run_files;
 pub mod scenario;
 pub mod simulate;
+pub mod smoothness;
 pub mod sink;
 pub mod trajectory;

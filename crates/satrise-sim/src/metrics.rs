@@ -2,6 +2,8 @@
 
 use nalgebra::{DVector, DVectorView};
 
+use crate::smoothness::SmoothnessAccumulator;
+
 /// Windows and thresholds of the metrics.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MetricsOptions {
@@ -9,6 +11,9 @@ pub struct MetricsOptions {
     pub window_start: Option<f64>,
     /// `|u_i| >= threshold * limit_i` counts as near saturation (default 0.95).
     pub saturation_threshold: f64,
+    /// Cutoff frequency in Hz of [`Metrics::torque_high_share`] (default 50; capped just
+    /// below the Nyquist frequency of the samples).
+    pub smoothness_cutoff: f64,
 }
 
 impl Default for MetricsOptions {
@@ -16,6 +21,7 @@ impl Default for MetricsOptions {
         Self {
             window_start: None,
             saturation_threshold: 0.95,
+            smoothness_cutoff: 50.0,
         }
     }
 }
@@ -53,6 +59,16 @@ pub struct Metrics {
     pub bound_violations: usize,
     /// Number of samples.
     pub samples: usize,
+    /// Per joint total variation of the applied torque per second over the window, N m/s
+    /// ([`crate::smoothness`]).
+    pub torque_variation: Vec<f64>,
+    /// Per joint RMS of the applied torque's sampled rate over the window, N m/s.
+    pub torque_rate_rms: Vec<f64>,
+    /// Per joint share of the applied torque's power above [`Metrics::smoothness_cutoff`]
+    /// over the window, in [0, 1].
+    pub torque_high_share: Vec<f64>,
+    /// The cutoff of [`Metrics::torque_high_share`], Hz.
+    pub smoothness_cutoff: f64,
 }
 
 impl Metrics {
@@ -79,6 +95,8 @@ impl Metrics {
             ("max_u", all(&self.max_u)),
             ("max_u_commanded", all(&self.max_u_commanded)),
             ("control_energy", self.control_energy.is_finite()),
+            ("torque_variation", all(&self.torque_variation)),
+            ("torque_rate_rms", all(&self.torque_rate_rms)),
         ]
         .into_iter()
         .find(|(_, ok)| !ok)
@@ -106,6 +124,7 @@ pub struct MetricsAccumulator {
     violations: usize,
     samples: usize,
     last_t: Option<f64>,
+    smoothness: SmoothnessAccumulator,
 }
 
 impl Metrics {
@@ -115,6 +134,7 @@ impl Metrics {
         let n = limit.len();
         let window_start = opts.window_start.unwrap_or(duration * 2.0 / 3.0);
         MetricsAccumulator {
+            smoothness: SmoothnessAccumulator::new(n, opts.smoothness_cutoff),
             opts,
             window_start,
             limit,
@@ -148,6 +168,7 @@ impl MetricsAccumulator {
         let e_inf = e1.amax();
         self.max_e1_overall = self.max_e1_overall.max(e_inf);
         if t >= self.window_start {
+            self.smoothness.observe(t, applied.as_slice());
             self.window_samples += 1;
             self.sum_sq += e1.norm_squared();
             self.max_e1 = self.max_e1.max(e_inf);
@@ -195,6 +216,7 @@ impl MetricsAccumulator {
     pub fn finish(self) -> Metrics {
         let w = self.window_samples.max(1) as f64;
         let n = self.limit.len().max(1) as f64;
+        let smooth = self.smoothness.finish();
         Metrics {
             window_start: self.window_start,
             rms_e1: (self.sum_sq / w).sqrt(),
@@ -211,6 +233,10 @@ impl MetricsAccumulator {
             control_energy: self.energy,
             bound_violations: self.violations,
             samples: self.samples,
+            torque_variation: smooth.variation_per_s,
+            torque_rate_rms: smooth.rate_rms,
+            torque_high_share: smooth.high_share,
+            smoothness_cutoff: smooth.cutoff,
         }
     }
 }

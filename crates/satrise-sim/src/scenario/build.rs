@@ -519,6 +519,7 @@ impl Scenario {
             metrics: MetricsOptions {
                 window_start: self.metrics.window_start,
                 saturation_threshold: self.metrics.saturation_threshold.unwrap_or(0.95),
+                ..MetricsOptions::default()
             },
             monitor: s.monitor,
         };
