@@ -378,6 +378,7 @@ fn near_saturation_label(m: &crate::metrics::Metrics) -> String {
 }
 
 /// The summary table of a run.
+#[allow(clippy::too_many_lines)]
 pub fn summary(name: &str, r: &SimResult) -> String {
     let m = &r.metrics;
     let mut s = String::new();

@@ -51,4 +51,5 @@ pub mod scenario;
 pub mod simulate;
 pub mod smoothness;
 pub mod sink;
+pub mod sublevel;
 pub mod trajectory;

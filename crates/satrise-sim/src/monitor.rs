@@ -18,8 +18,28 @@
 //! `docs/lyapunov.md`. The report carries [`MonitorReport::origin_rate`], the local analysis
 //! for the gains and the inertia range seen, so that a reported rise can be told apart from a
 //! numerical one.
+//!
+//! Beside `V_L`, the monitor evaluates the SDP certificate (`certificate`, feature `sdp`)
+//! when every joint has one. For one joint of constant inertia `m` the certificate is
+//! `V_c = z'Xz + kappa P`, `kappa = 2 X[r,r] / m`, `z = (e1, e2, s, r)`. The monitor scales it
+//! by `m / (2 X[r,r])`, so that `P` has weight 1 (`P_kappa = P`), and writes its `r` terms
+//! with `M`, so that the `Nd` and `sgn(e2)` terms cancel against `P'` (29) as in (34)-(35)
+//! for any `M(q)` and any number of joints:
+//!
+//! ```text
+//! V_c = sum_i c_i w_i' W_i w_i + sum_i (X_i[e2,r] / X_i[r,r]) e2_i (M r)_i + 1/2 r'Mr + P
+//! w_i = (e1_i, e2_i, s_i),   W_i = X_i on (e1, e2, s),   c_i = m_i / (2 X_i[r,r])
+//! ```
+//!
+//! with `m_i = M(q(0))_ii`. For one joint of constant inertia this is `c (z'Xz + kappa P)`
+//! exactly, and `V_c' < 0` on the sublevel set `{V_c <= c c*}` ([`crate::sublevel`]); for
+//! general plants (several joints, `M(q)`, `Vm`, `G`, `F`) the verdict is an indication,
+//! with the level `min_i c_i c*_i`. The report says whether `V_c` was non-increasing and
+//! `P_kappa >= 0` within the tolerance, and from when the state stayed in that set. With the
+//! `sdp` feature [`LyapunovMonitor::new`] computes the `X_i` (cached per gain set); without
+//! it, or to check another `X`, pass them to [`LyapunovMonitor::with_certificates`].
 
-use nalgebra::{DMatrix, DVector, Dyn};
+use nalgebra::{DMatrix, DVector, Dyn, Matrix4, Vector4};
 use satrise_core::math::{ln_cosh, sech2_from_tanh, tanh};
 use satrise_core::{Bounds, ConditionReport, Gains, State, check_conditions};
 
@@ -28,6 +48,7 @@ use crate::disturbance::Disturbance;
 use crate::linalg::symmetric_eigen_range;
 use crate::lyapunov::origin_rate_of;
 use crate::plant::Plant;
+use crate::sublevel::{JointGains, certified_level};
 use crate::trajectory::{Trajectory, TrajectorySample};
 
 /// The truth the monitor evaluates against.
@@ -93,6 +114,123 @@ pub struct MonitorReport {
     pub zeta: f64,
     /// (23)-(26) for the gains and the measured bounds.
     pub conditions: Option<ConditionReport<f64>>,
+    /// `V_c(t)` summed over the certified joints (empty without a certificate; filled by a
+    /// [`crate::sink::MemorySink`] like the other series).
+    pub v_c: Vec<f64>,
+    /// `P_kappa(t) = sum_i kappa_i P_i` over the certified joints.
+    pub p_kappa: Vec<f64>,
+    /// The certificate's verdict, `None` when no joint has a certificate.
+    pub certificate: Option<CertificateVerdict>,
+}
+
+/// One joint's part of [`CertificateVerdict`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointCertificate {
+    /// `X` in `z = (e1, e2, s, r)`.
+    pub x: Matrix4<f64>,
+    /// `m_i = M(q(0))_ii` (kg m^2, or kg; `NaN` before the first sample).
+    pub inertia: f64,
+    /// `c_i = m_i / (2 X[r,r])`, the factor on this joint's part of `V_c`.
+    pub scale: f64,
+    /// `c*` of the scalar loop ([`crate::sublevel::certified_level`]) for `z'Xz + kappa P`.
+    pub level: f64,
+}
+
+/// What the monitor found for `V_c` along the run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CertificateVerdict {
+    /// Per joint: its certificate, `None` for a joint without one.
+    pub joints: Vec<Option<JointCertificate>>,
+    /// Whether `P_kappa >= 0` held within the tolerance (`tolerance * V_c(0)`).
+    pub p_kappa_nonnegative: bool,
+    /// Smallest `P_kappa` and when.
+    pub p_kappa_min: (f64, f64),
+    /// Largest one-step increase of `V_c` and when (the step's start time).
+    pub v_increase_max: (f64, f64),
+    /// Steps where `V_c` increased beyond `tolerance * V_c(0)`, off the clamp.
+    pub v_increases: usize,
+    /// The same with the controller state at its clamp.
+    pub v_increases_clamped: usize,
+    /// First time `V_c` increased beyond the tolerance off the clamp, if ever.
+    pub first_v_increase: Option<f64>,
+    /// Whether `V_c` was non-increasing within the tolerance (off the clamp).
+    pub v_non_increasing: bool,
+    /// The certified level of `V_c`: `min_i c_i c*_i`.
+    pub level: f64,
+    /// The first sample time from which `V_c <= level` held to the end of the run, `None`
+    /// when it did not hold at the last sample.
+    pub inside_from: Option<f64>,
+    /// Whether the run is the case the certificate is exact for (one joint, constant `M`);
+    /// otherwise the verdict is an indication.
+    pub exact: bool,
+}
+
+impl CertificateVerdict {
+    /// Whether every joint has a certificate (then `V_c` was formed and evaluated).
+    pub fn all_joints(&self) -> bool {
+        self.joints.iter().all(Option::is_some)
+    }
+}
+
+impl MonitorReport {
+    /// The certificate's verdict as the lines `satrise run` prints under `V_L`'s.
+    pub fn certificate_lines(&self) -> String {
+        use core::fmt::Write as _;
+        let yes_no = |b: bool| if b { "yes" } else { "NO" };
+        let Some(c) = &self.certificate else {
+            return if cfg!(feature = "sdp") {
+                "certificate V_c: no joint has one (see satrise gains --max-decay)\n".into()
+            } else {
+                "certificate V_c: not computed (build with the `sdp` feature)\n".into()
+            };
+        };
+        let mut s = String::new();
+        let missing: Vec<String> = c
+            .joints
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| j.is_none())
+            .map(|(i, _)| i.to_string())
+            .collect();
+        if !c.all_joints() {
+            let _ = writeln!(
+                s,
+                "certificate V_c: not formed, no certificate for joint(s) {}",
+                missing.join(", ")
+            );
+            return s;
+        }
+        let kind = if c.exact { "exact" } else { "an indication" };
+        let _ = writeln!(
+            s,
+            "{:<40} {:>14}",
+            format!("certificate V_c ({kind}): P_kappa >= 0"),
+            yes_no(c.p_kappa_nonnegative)
+        );
+        let _ = writeln!(
+            s,
+            "{:<40} {:>14}",
+            "  V_c non-increasing (off the clamp)",
+            yes_no(c.v_non_increasing)
+        );
+        if let Some(t) = c.first_v_increase {
+            let _ = writeln!(
+                s,
+                "{:<40} {:>14}",
+                "  V_c increases (steps, first at s)",
+                format!("{} @ {t:.3}", c.v_increases)
+            );
+        }
+        let _ = writeln!(
+            s,
+            "{:<40} {:>14}",
+            "  in {V_c <= c*} from (s)",
+            c.inside_from
+                .map_or_else(|| "not at the end".into(), |t| format!("{t:.3}"))
+        );
+        let _ = writeln!(s, "{:<40} {:>14.3e}", "  c*", c.level);
+        s
+    }
 }
 
 impl MonitorReport {
@@ -138,6 +276,10 @@ pub struct MonitorRow {
     pub nd_norm: f64,
     /// `||Nd'(t)||`.
     pub nd_dot_norm: f64,
+    /// `V_c(t)` over the certified joints (`NaN` without a certificate).
+    pub v_c: f64,
+    /// `P_kappa(t)` over the certified joints (`NaN` without a certificate).
+    pub p_kappa: f64,
 }
 
 impl MonitorRow {
@@ -173,6 +315,17 @@ pub struct LyapunovMonitor<W> {
     zeta_nd1: f64,
     zeta_nd2: f64,
     report: MonitorReport,
+    cert: Option<CertState>,
+}
+
+/// The running state of `V_c`.
+struct CertState {
+    /// Per joint `(W_i, X_i[e2,r] / X_i[r,r])`; the scales `c_i` are fixed by the first sample.
+    parts: Vec<(Matrix4<f64>, f64)>,
+    /// The previous sample's `(t, V_c)`.
+    prev: Option<(f64, f64)>,
+    v0: Option<f64>,
+    verdict: CertificateVerdict,
 }
 
 fn zeta_for(gains: &Gains<f64, Dyn>) -> f64 {
@@ -236,13 +389,118 @@ impl<W> LyapunovMonitor<W> {
                 origin_rate: f64::NAN,
                 zeta: zeta_for(gains),
                 conditions: None,
+                v_c: vec![],
+                p_kappa: vec![],
+                certificate: None,
             },
+            cert: None,
         }
+        .with_computed_certificates()
+    }
+
+    /// With the `sdp` feature: the SDP certificate of each joint, cached per gain set.
+    #[cfg(feature = "sdp")]
+    fn with_computed_certificates(self) -> Self {
+        let xs = cached_certificates(&self.gains);
+        self.with_certificate_levels(xs)
+    }
+
+    /// Without the `sdp` feature no certificate is computed.
+    #[cfg(not(feature = "sdp"))]
+    fn with_computed_certificates(self) -> Self {
+        self
+    }
+
+    /// Evaluates `V_c` with the given `X_i` (one per joint, `None` for a joint without
+    /// certificate) in place of the computed ones; each `c*_i` is computed here. `X_i` that is
+    /// not positive definite or lacks the RISE structure (`X[e1,r] = X[s,r] = 0`,
+    /// `X[e2,r] >= 0`) gets `c* = 0` (V_c is still evaluated, so that a wrong `X` can be seen
+    /// to fail). A list of the wrong length, or all `None`, removes the certificate.
+    #[must_use]
+    pub fn with_certificates(self, xs: &[Option<Matrix4<f64>>]) -> Self {
+        let g = &self.gains;
+        let levels = xs
+            .iter()
+            .zip(g.gamma1().iter())
+            .map(|(x, &g1)| {
+                x.map(|x| {
+                    let joint = JointGains {
+                        alpha1: g.alpha1(),
+                        alpha2: g.alpha2(),
+                        alpha3: g.alpha3(),
+                        gamma1: g1,
+                        gamma2: g.gamma2(),
+                    };
+                    let structured =
+                        x.m14 == 0.0 && x.m34 == 0.0 && x.m24 >= 0.0 && x == x.transpose();
+                    let level = if structured {
+                        certified_level(&x, &joint)
+                    } else {
+                        0.0
+                    };
+                    (x, level)
+                })
+            })
+            .collect();
+        let levels = if xs.len() == g.dof() { levels } else { vec![] };
+        self.with_certificate_levels(levels)
+    }
+
+    fn with_certificate_levels(mut self, xs: Vec<Option<(Matrix4<f64>, f64)>>) -> Self {
+        let n = self.gains.dof();
+        if xs.len() != n || xs.iter().all(Option::is_none) {
+            self.cert = None;
+            return self;
+        }
+        let joints: Vec<_> = xs
+            .into_iter()
+            .map(|c| {
+                c.map(|(x, level)| JointCertificate {
+                    x,
+                    inertia: f64::NAN,
+                    scale: f64::NAN,
+                    level,
+                })
+            })
+            .collect();
+        let parts = joints
+            .iter()
+            .flatten()
+            .map(|j| {
+                let mut w = j.x;
+                w.set_column(3, &Vector4::zeros());
+                w.set_row(3, &Vector4::zeros().transpose());
+                (w, j.x.m24 / j.x.m44)
+            })
+            .collect();
+        self.cert = Some(CertState {
+            parts,
+            prev: None,
+            v0: None,
+            verdict: CertificateVerdict {
+                joints,
+                p_kappa_nonnegative: true,
+                p_kappa_min: (f64::INFINITY, 0.0),
+                v_increase_max: (f64::NEG_INFINITY, 0.0),
+                v_increases: 0,
+                v_increases_clamped: 0,
+                first_v_increase: None,
+                v_non_increasing: true,
+                level: f64::NAN,
+                inside_from: None,
+                exact: false,
+            },
+        });
+        self
     }
 
     /// Adds the sample at `t` with the true state, the true acceleration and the
     /// controller's state; returns the sample's row of the series.
-    #[allow(clippy::too_many_arguments, clippy::similar_names)]
+    #[allow(
+        clippy::too_many_arguments,
+        clippy::similar_names,
+        clippy::too_many_lines
+    )]
     pub fn observe<P: Plant<Workspace = W>, Di: Disturbance + ?Sized>(
         &mut self,
         truth: &Truth<'_, P, Di>,
@@ -259,6 +517,9 @@ impl<W> LyapunovMonitor<W> {
             t,
             truth.reference,
         );
+        truth
+            .plant
+            .mass_matrix(self.nd.workspace_mut(), q, &mut self.m);
         let g = &self.gains;
         let (a1, a2, a3, g2, beta) = (g.alpha1(), g.alpha2(), g.alpha3(), g.gamma2(), g.beta());
         let r = self.nd.reference();
@@ -303,9 +564,6 @@ impl<W> LyapunovMonitor<W> {
                 *x = e1d;
             }
         }
-        truth
-            .plant
-            .mass_matrix(self.nd.workspace_mut(), q, &mut self.m);
         self.mr.gemv(1.0, &self.m, &self.r, 0.0);
         let rmr = self.r.dot(&self.mr);
         if let Some((lo, hi)) = symmetric_eigen_range(&self.m, &mut self.eig_scratch) {
@@ -319,6 +577,7 @@ impl<W> LyapunovMonitor<W> {
         self.p = boundary + self.p_integral;
         let v = sum_lc + 0.5 * rmr + 0.5 * s_sq + self.p;
         let clamped = state.w.iter().any(|w| w.abs() >= 1.0);
+        let v_c = self.observe_certificate(t, &state.s, rmr, clamped || self.last_clamped);
         let rep = &mut self.report;
         let scale = self.v0.get_or_insert(v).abs().max(1e-12);
         let tol = rep.tolerance * scale;
@@ -354,10 +613,24 @@ impl<W> LyapunovMonitor<W> {
             p: self.p,
             nd_norm: self.nd.nd.norm(),
             nd_dot_norm: self.nd.nd_dot.norm(),
+            v_c,
+            p_kappa: if v_c.is_nan() { f64::NAN } else { self.p },
         };
         self.zeta_nd1 = self.zeta_nd1.max(row.nd_norm);
         self.zeta_nd2 = self.zeta_nd2.max(row.nd_dot_norm);
         row
+    }
+
+    /// `V_c` at this sample, added to the certificate's verdict (`NaN` without one).
+    fn observe_certificate(&mut self, t: f64, s: &DVector<f64>, rmr: f64, clamped: bool) -> f64 {
+        match self.cert.as_mut() {
+            Some(c) if c.verdict.all_joints() => {
+                let v_c = c.value(&self.m, &self.e1, &self.e2, s, &self.mr, rmr, self.p);
+                c.observe(t, v_c, self.p, clamped);
+                v_c
+            }
+            _ => f64::NAN,
+        }
     }
 
     /// The report, with (23)-(26) checked against the bounds measured along the run (over
@@ -373,6 +646,136 @@ impl<W> LyapunovMonitor<W> {
         rep.origin_rate = origin_rate_of(&self.gains, self.m_lower)
             .max(origin_rate_of(&self.gains, self.m_upper));
         rep.conditions = check_conditions(&self.gains, &rep.measured_bounds, rep.zeta, 0.5).ok();
+        if let Some(c) = self.cert {
+            let mut verdict = c.verdict;
+            verdict.exact =
+                self.gains.dof() == 1 && self.m_upper - self.m_lower <= 1e-12 * self.m_upper;
+            rep.certificate = Some(verdict);
+        }
         self.report
     }
+}
+
+impl CertState {
+    /// `V_c` at a sample (see the [module docs](self)); the first sample fixes `m_i`, `c_i`
+    /// and the level.
+    #[allow(clippy::too_many_arguments)]
+    fn value(
+        &mut self,
+        m: &DMatrix<f64>,
+        e1: &DVector<f64>,
+        e2: &DVector<f64>,
+        s: &DVector<f64>,
+        mr: &DVector<f64>,
+        rmr: f64,
+        p: f64,
+    ) -> f64 {
+        if self.prev.is_none() {
+            let mut level = f64::INFINITY;
+            for (i, j) in self.verdict.joints.iter_mut().flatten().enumerate() {
+                j.inertia = m.get((i, i)).copied().unwrap_or(f64::NAN);
+                j.scale = j.inertia / (2.0 * j.x.m44);
+                level = level.min(j.scale * j.level);
+            }
+            self.verdict.level = level;
+        }
+        let mut v = 0.5 * rmr + p;
+        for (i, ((w, ratio), j)) in self
+            .parts
+            .iter()
+            .zip(self.verdict.joints.iter().flatten())
+            .enumerate()
+        {
+            let at = |v: &DVector<f64>| v.get(i).copied().unwrap_or(0.0);
+            let z = Vector4::new(at(e1), at(e2), at(s), 0.0);
+            v += j.scale * z.dot(&(w * z)) + ratio * at(e2) * at(mr);
+        }
+        v
+    }
+
+    /// The verdict's aggregates after a sample with `V_c = v`, `P_kappa = p`; `clamped` when
+    /// the controller state was at its clamp at either end of the step.
+    fn observe(&mut self, t: f64, v: f64, p: f64, clamped: bool) {
+        const TOLERANCE: f64 = 1e-4;
+        let rep = &mut self.verdict;
+        let tol = TOLERANCE * self.v0.get_or_insert(v).abs().max(1e-12);
+        if let Some(prev) = self.prev {
+            let inc = v - prev.1;
+            if inc > rep.v_increase_max.0 {
+                rep.v_increase_max = (inc, prev.0);
+            }
+            if inc > tol {
+                if clamped {
+                    rep.v_increases_clamped += 1;
+                } else {
+                    rep.v_increases += 1;
+                    rep.first_v_increase.get_or_insert(prev.0);
+                    rep.v_non_increasing = false;
+                }
+            }
+        }
+        if p < rep.p_kappa_min.0 {
+            rep.p_kappa_min = (p, t);
+        }
+        if p < -tol {
+            rep.p_kappa_nonnegative = false;
+        }
+        if v <= rep.level {
+            rep.inside_from.get_or_insert(t);
+        } else {
+            rep.inside_from = None;
+        }
+        self.prev = Some((t, v));
+    }
+}
+
+/// The certificates of `gains`' joints (`X`, `c*`), computed once per gain set in a process.
+#[cfg(feature = "sdp")]
+fn cached_certificates(gains: &Gains<f64, Dyn>) -> Vec<Option<(Matrix4<f64>, f64)>> {
+    use std::sync::{Mutex, OnceLock};
+    type Entry = ([u64; 5], Option<(Matrix4<f64>, f64)>);
+    static CACHE: OnceLock<Mutex<Vec<Entry>>> = OnceLock::new();
+    let cache = CACHE.get_or_init(|| Mutex::new(Vec::new()));
+    gains
+        .gamma1()
+        .iter()
+        .map(|&g1| {
+            let joint = JointGains {
+                alpha1: gains.alpha1(),
+                alpha2: gains.alpha2(),
+                alpha3: gains.alpha3(),
+                gamma1: g1,
+                gamma2: gains.gamma2(),
+            };
+            let key = [
+                joint.alpha1,
+                joint.alpha2,
+                joint.alpha3,
+                joint.gamma1,
+                joint.gamma2,
+            ]
+            .map(f64::to_bits);
+            if let Ok(c) = cache.lock() {
+                if let Some((_, hit)) = c.iter().find(|(k, _)| *k == key) {
+                    return *hit;
+                }
+            }
+            let found = crate::certificate::certify(
+                joint.alpha1,
+                joint.alpha2,
+                joint.alpha3,
+                joint.gamma1,
+                joint.gamma2,
+            )
+            .ok()
+            .map(|c| (c.x, certified_level(&c.x, &joint)));
+            if let Ok(mut c) = cache.lock() {
+                if c.len() >= 256 {
+                    c.clear();
+                }
+                c.push((key, found));
+            }
+            found
+        })
+        .collect()
 }

@@ -86,6 +86,10 @@ pub struct MonitorSeries {
     pub nd_norm: Vec<f64>,
     /// `||Nd'||`.
     pub nd_dot_norm: Vec<f64>,
+    /// `V_c` (empty without a certificate).
+    pub v_c: Vec<f64>,
+    /// `P_kappa` (empty without a certificate).
+    pub p_kappa: Vec<f64>,
 }
 
 impl MonitorSeries {
@@ -95,6 +99,10 @@ impl MonitorSeries {
         self.p.push(r.p);
         self.nd_norm.push(r.nd_norm);
         self.nd_dot_norm.push(r.nd_dot_norm);
+        if !r.v_c.is_nan() {
+            self.v_c.push(r.v_c);
+            self.p_kappa.push(r.p_kappa);
+        }
     }
 
     /// Moves the series into `report`.
@@ -104,6 +112,8 @@ impl MonitorSeries {
         report.p = self.p;
         report.nd_norm = self.nd_norm;
         report.nd_dot_norm = self.nd_dot_norm;
+        report.v_c = self.v_c;
+        report.p_kappa = self.p_kappa;
     }
 }
 
