@@ -103,9 +103,20 @@ impl Comparison {
         })
     }
 
+    /// The names, then the metrics table of `table()`.
     fn __repr__(&self) -> String {
         let names: Vec<String> = self.names().iter().map(|n| format!("'{n}'")).collect();
-        format!("Comparison(names=[{}])", names.join(", "))
+        format!(
+            "Comparison(names=[{}], duration={:?})\n{}",
+            names.join(", "),
+            self.duration,
+            self.table()
+        )
+    }
+
+    /// The metrics table (Markdown) of `table()`, for notebooks.
+    fn _repr_markdown_(&self) -> String {
+        self.table()
     }
 }
 

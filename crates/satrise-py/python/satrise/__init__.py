@@ -24,9 +24,10 @@ also :class:`ValueError`.
 
 from __future__ import annotations
 
+import importlib
 import os
 from collections.abc import Mapping, Sequence
-from typing import Any, Optional, Union
+from typing import TYPE_CHECKING, Any, Optional, Union
 
 from satrise._satrise import (
     Comparison,
@@ -54,9 +55,12 @@ from satrise._satrise import (
     compare,
     design_gains,
     lyapunov_origin_rate,
-    simulate,
 )
+from satrise._satrise import simulate as _native_simulate
 from satrise._satrise import sweep as _native_sweep
+
+if TYPE_CHECKING:
+    from satrise import plot as plot
 
 __all__ = [
     "Comparison",
@@ -84,12 +88,95 @@ __all__ = [
     "compare",
     "design_gains",
     "lyapunov_origin_rate",
+    "plot",
     "simulate",
     "sweep",
 ]
 
 
+def __getattr__(name: str) -> Any:
+    """``satrise.plot`` after a plain ``import satrise``: the module is imported on first use
+    (it imports matplotlib only when a figure is made, so the extra stays optional)."""
+    if name == "plot":
+        return importlib.import_module("satrise.plot")
+    raise AttributeError(f"module 'satrise' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | {"plot"})
+
+
 _Scenario = Union[Mapping[str, Any], str, os.PathLike[str], None]
+
+_GAIN_KEYS = ("alpha1", "alpha2", "alpha3", "gamma1", "gamma2", "beta")
+
+
+def _gain_overrides(gains: Gains, overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """The dotted-key overrides that put ``gains`` in the scenario's controller."""
+    if not isinstance(gains, Gains):
+        raise TypeError(f"gains must be a satrise.Gains, got {type(gains).__name__}")
+    given = {k.replace("__", ".") for k in overrides}
+    clash = sorted(f"controller.{k}" for k in _GAIN_KEYS if f"controller.{k}" in given)
+    if clash:
+        raise InputError(f"gains= and the override(s) {', '.join(clash)} both set the gains: pass one")
+    out: dict[str, Any] = {f"controller.{k}": getattr(gains, k) for k in _GAIN_KEYS}
+    out["controller.gamma1"] = gains.gamma1.tolist()
+    return out
+
+
+def simulate(
+    scenario: _Scenario = None,
+    *,
+    gains: Optional[Gains] = None,
+    progress: Any = None,
+    **overrides: Any,
+) -> SimResult:
+    """Runs a scenario and returns its :class:`SimResult` (the run releases the GIL).
+
+    Parameters
+    ----------
+    scenario : dict, str, os.PathLike or None
+        A dict with the TOML file's structure, a path to a TOML file, or None for the default
+        scenario (the two-link arm of ``satrise run``).
+    gains : Gains, optional
+        Controller gains to run instead of the scenario's (``alpha1 .. beta`` and ``gamma1``
+        of its ``[controller]``, which must be a ``satrise`` one); ``gains.dof`` must equal
+        the plant's.
+    progress : None, True, callable or tqdm bar, optional
+        True for a line on stderr, a callable ``progress(done, total)`` or a tqdm bar
+        (``update(n)``), in samples.
+    **overrides
+        Dotted keys of the scenario, ``**{"controller.beta": 3.0}`` or ``controller__beta=3.0``;
+        an override of None removes the key.
+
+    Returns
+    -------
+    SimResult
+        Every logged signal as NumPy arrays, the metrics and the Lyapunov monitor's report.
+
+    Raises
+    ------
+    ScenarioError
+        A scenario that cannot be built or is over budget (``UrdfError`` for a URDF that
+        cannot be loaded).
+    InputError
+        ``gains`` together with an override of the same gain.
+    SimulationError
+        A run that fails (with ``.t`` and ``.signal``).
+    KeyboardInterrupt
+        On Ctrl-C, within a fraction of a second; nothing partial is returned.
+
+    Examples
+    --------
+    >>> import satrise
+    >>> g = satrise.Gains(6.0, 1.0, 40.0, [30.0, 8.0], 40.0, 26.0)
+    >>> r = satrise.simulate(gains=g, **{"simulation.duration": 0.5})
+    >>> r.metrics["bound_violations"]
+    0
+    """
+    if gains is not None:
+        overrides = {**_gain_overrides(gains, overrides), **overrides}
+    return _native_simulate(scenario, progress=progress, **overrides)
 
 
 def sweep(
@@ -131,8 +218,9 @@ def sweep(
 
     Return type: ``as_frame=None`` (the default) gives the local sweep's dict of NumPy columns
     without ``client`` and a frame with ``client``; ``as_frame=True`` always gives a frame,
-    ``as_frame=False`` always the dict. A frame is a pandas DataFrame when pandas is
-    importable, else a NumPy structured array, with the same columns in the same order.
+    ``as_frame=False`` always the dict. A frame is a pandas DataFrame with the same columns in
+    the same order; without pandas, asking for one raises ImportError naming the extra
+    ``satrise[pandas]`` before anything runs.
 
     Without ``return_logs`` a sweep keeps only the table (each run's metrics and monitor
     verdicts, never its log), so its memory does not grow with the runs' duration. With
@@ -147,8 +235,10 @@ def sweep(
     per run locally, per chunk with a client. Ctrl-C stops a local sweep within a fraction
     of a second with ``KeyboardInterrupt``.
     """
-    from satrise import distributed
+    from satrise import _display, distributed
 
+    if as_frame or (client is not None and as_frame is None):
+        _display.pandas("a sweep as a frame (as_frame=True, or a client)")
     if client is None:
         if chunk_size is not None:
             raise InputError("chunk_size needs a client (a dask.distributed.Client)")

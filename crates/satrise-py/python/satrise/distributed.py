@@ -409,13 +409,12 @@ def assemble(pieces: list[Columns], n: int, keys: list[str], key_columns: Column
 
 
 def to_frame(table: Columns) -> Any:
-    """The table as a pandas DataFrame when pandas is importable, else as a NumPy structured
-    array (same column names and order; a 2-D grid column becomes an object column, one
-    array per row)."""
-    try:
-        pd = importlib.import_module("pandas")
-    except ImportError:
-        pd = None
+    """The table as a pandas DataFrame (same column names and order; a 2-D grid column
+    becomes an object column, one array per row); ImportError naming the extra
+    ``satrise[pandas]`` when pandas is missing."""
+    from satrise._display import pandas
+
+    pd = pandas("a sweep as a frame (as_frame=True, or a client)")
     cols = {}
     for name, col in table.items():
         if col.ndim == 1:
@@ -425,19 +424,13 @@ def to_frame(table: Columns) -> Any:
             for i in range(len(col)):
                 obj[i] = col[i]
             cols[name] = obj
-    if pd is not None:
-        # Object columns stay object (error: None or a message; pandas would infer a string
-        # dtype with NaN for None).
-        series = {
-            name: pd.Series(col, dtype=object) if col.dtype == np.dtype(object) else col
-            for name, col in cols.items()
-        }
-        return pd.DataFrame(series, columns=list(cols))
-    n = len(next(iter(cols.values()))) if cols else 0
-    arr = np.empty(n, dtype=[(name, col.dtype) for name, col in cols.items()])
-    for name, col in cols.items():
-        arr[name] = col
-    return arr
+    # Object columns stay object (error: None or a message; pandas would infer a string
+    # dtype with NaN for None).
+    series = {
+        name: pd.Series(col, dtype=object) if col.dtype == np.dtype(object) else col
+        for name, col in cols.items()
+    }
+    return pd.DataFrame(series, columns=list(cols))
 
 
 def default_chunk_size(n: int, workers: int) -> int:
