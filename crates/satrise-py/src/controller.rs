@@ -1,6 +1,10 @@
 //! `Controller`: the saturated RISE controller stepped from NumPy arrays.
 
-use numpy::PyArray1;
+use nalgebra::{DMatrix, DVector};
+use numpy::{
+    PyArray1, PyArrayDescrMethods, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2,
+    PyUntypedArray, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use satrise_core::{DSatRise, Law, Mode, Sample};
@@ -14,6 +18,105 @@ use crate::gains::Gains;
 #[derive(Debug, Clone)]
 pub struct Controller {
     inner: DSatRise<f64>,
+    /// The inputs of `update_into`, copied here from the caller's arrays (no allocation).
+    scratch: Scratch,
+}
+
+/// Preallocated inputs of one update.
+#[derive(Debug, Clone)]
+struct Scratch {
+    q: DVector<f64>,
+    qdot: DVector<f64>,
+    qd: DVector<f64>,
+    qd_dot: DVector<f64>,
+    m: DMatrix<f64>,
+    m_dot: DMatrix<f64>,
+}
+
+impl Scratch {
+    fn new(n: usize) -> Self {
+        Self {
+            q: DVector::zeros(n),
+            qdot: DVector::zeros(n),
+            qd: DVector::zeros(n),
+            qd_dot: DVector::zeros(n),
+            m: DMatrix::zeros(n, n),
+            m_dot: DMatrix::zeros(n, n),
+        }
+    }
+}
+
+/// Copies `obj` into `dst` (length n): straight from a float64 array of shape (n,) without
+/// allocating, through [`convert::vector`] (checks, conversion) for anything else.
+fn fill_vector(
+    py: Python<'_>,
+    dst: &mut DVector<f64>,
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+) -> PyResult<()> {
+    if let Ok(a) = obj.extract::<PyReadonlyArray1<'_, f64>>() {
+        let a = a.as_array();
+        if a.len() == dst.len() {
+            dst.iter_mut().zip(a.iter()).for_each(|(d, s)| *d = *s);
+            return Ok(());
+        }
+    }
+    *dst = convert::vector(py, obj, name, dst.len(), false)?;
+    Ok(())
+}
+
+/// [`fill_vector`] for an (n, n) matrix, in logical (row-major) order whatever the strides.
+fn fill_matrix(
+    py: Python<'_>,
+    dst: &mut DMatrix<f64>,
+    obj: &Bound<'_, PyAny>,
+    name: &str,
+) -> PyResult<()> {
+    if let Ok(a) = obj.extract::<PyReadonlyArray2<'_, f64>>() {
+        let a = a.as_array();
+        if a.dim() == dst.shape() {
+            for ((i, j), v) in a.indexed_iter() {
+                if let Some(d) = dst.get_mut((i, j)) {
+                    *d = *v;
+                }
+            }
+            return Ok(());
+        }
+    }
+    *dst = convert::matrix(py, obj, name, dst.nrows(), false)?;
+    Ok(())
+}
+
+/// Checks `out` of `update_into`: a writeable, C-contiguous float64 array of shape (n,).
+fn check_out(py: Python<'_>, out: &Bound<'_, PyAny>, n: usize) -> PyResult<()> {
+    let Ok(arr) = out.cast::<PyUntypedArray>() else {
+        return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+            "out must be a numpy.ndarray of float64 with shape ({n},), got {}",
+            convert::type_name(out)
+        )));
+    };
+    if !arr.dtype().is_equiv_to(&numpy::dtype::<f64>(py)) {
+        return Err(errors::input(
+            py,
+            format!("out must have dtype float64, got {}", arr.dtype()),
+        ));
+    }
+    if arr.shape() != [n] {
+        return Err(errors::shape(
+            py,
+            format!(
+                "out must have shape ({n},), got {}",
+                convert::shape_text(arr.shape())
+            ),
+        ));
+    }
+    if !arr.is_c_contiguous() {
+        return Err(errors::input(
+            py,
+            "out must be contiguous (a strided view cannot be written in place)",
+        ));
+    }
+    Ok(())
 }
 
 /// The law's Python name.
@@ -48,6 +151,7 @@ impl Controller {
     fn py_new(py: Python<'_>, gains: &Gains, law: &str) -> PyResult<Self> {
         Ok(Self {
             inner: DSatRise::new(gains.inner.clone(), parse_law(py, law)?),
+            scratch: Scratch::new(gains.inner.dof()),
         })
     }
 
@@ -97,6 +201,68 @@ impl Controller {
             Ok(sig) => Ok(convert::to_array1(py, &sig.u)),
             Err(e) => Err(errors::core(py, e)),
         }
+    }
+
+    /// `update` writing the torque into `out` instead of returning a new array: for loops
+    /// where a call must cost as little as possible (no allocation for float64 inputs).
+    ///
+    /// `out` must be a writeable, C-contiguous float64 array of shape (n,): `TypeError` if it
+    /// is not an ndarray, `InputError` for another dtype, a strided view or a read-only
+    /// array, `ShapeError` for another shape, all naming `out` and raised before the state
+    /// changes. The other arguments and errors are those of `update`; on any error `out` is
+    /// left unchanged. Returns None.
+    #[pyo3(signature = (out, q, qdot, qd, qd_dot, M, Mdot, dt, *, check_m=true))]
+    #[allow(non_snake_case, clippy::too_many_arguments)]
+    fn update_into(
+        &mut self,
+        py: Python<'_>,
+        out: &Bound<'_, PyAny>,
+        q: &Bound<'_, PyAny>,
+        qdot: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        qd_dot: &Bound<'_, PyAny>,
+        M: &Bound<'_, PyAny>,
+        Mdot: &Bound<'_, PyAny>,
+        dt: &Bound<'_, PyAny>,
+        check_m: bool,
+    ) -> PyResult<()> {
+        let n = self.inner.dof();
+        check_out(py, out, n)?;
+        let Ok(typed) = out.cast::<PyArray1<f64>>() else {
+            return Err(errors::input(py, "out must have dtype float64"));
+        };
+        // Borrowed for writing before the update, so that a read-only `out` fails with the
+        // state unchanged.
+        let mut rw = typed
+            .try_readwrite()
+            .map_err(|e| errors::input(py, format!("out cannot be written: {e}")))?;
+        let dt = convert::real(dt, "dt")?;
+        let sc = &mut self.scratch;
+        fill_vector(py, &mut sc.q, q, "q")?;
+        fill_vector(py, &mut sc.qdot, qdot, "qdot")?;
+        fill_vector(py, &mut sc.qd, qd, "qd")?;
+        fill_vector(py, &mut sc.qd_dot, qd_dot, "qd_dot")?;
+        fill_matrix(py, &mut sc.m, M, "M")?;
+        fill_matrix(py, &mut sc.m_dot, Mdot, "Mdot")?;
+        let sample = Sample {
+            q: &sc.q,
+            q_dot: &sc.qdot,
+            qd: &sc.qd,
+            qd_dot: &sc.qd_dot,
+            m: &sc.m,
+            m_dot: &sc.m_dot,
+        };
+        let result = if check_m {
+            self.inner.update(&sample, dt)
+        } else {
+            self.inner.update_unchecked(&sample, dt)
+        };
+        let u = &result.map_err(|e| errors::core(py, e))?.u;
+        let slice = rw
+            .as_slice_mut()
+            .map_err(|e| errors::input(py, format!("out cannot be written: {e}")))?;
+        slice.iter_mut().zip(u.iter()).for_each(|(d, s)| *d = *s);
+        Ok(())
     }
 
     /// Back to mode "idle" with `v = ef = 0`, clearing any fault.

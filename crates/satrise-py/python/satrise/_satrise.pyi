@@ -183,6 +183,19 @@ class Controller:
         *,
         check_m: bool = True,
     ) -> _Array: ...
+    def update_into(
+        self,
+        out: _Array,
+        q: _ArrayLike,
+        qdot: _ArrayLike,
+        qd: _ArrayLike,
+        qd_dot: _ArrayLike,
+        M: _ArrayLike,
+        Mdot: _ArrayLike,
+        dt: float,
+        *,
+        check_m: bool = True,
+    ) -> None: ...
     def reset(self) -> None: ...
     @property
     def mode(self) -> str: ...
