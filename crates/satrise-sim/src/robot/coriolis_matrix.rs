@@ -10,7 +10,7 @@
 use nalgebra::{DVector, Vector6};
 
 use super::crba::crba_backward_step;
-use super::data::Data;
+use super::data::{Data, ensure_square};
 use super::dimension_check::check;
 use super::error::RobotError;
 use super::forward_kinematics::{motion_pass, placement_pass};
@@ -33,6 +33,8 @@ pub fn coriolis_matrix_unchecked(
     qdot: &DVector<f64>,
 ) {
     let n = model.dof();
+    ensure_square(&mut data.mass, n);
+    ensure_square(&mut data.coriolis, n);
     placement_pass(model, data, q);
     motion_pass(model, data, qdot, None, &Motion::zero());
     for i in 0..n {
@@ -62,7 +64,7 @@ pub fn coriolis_matrix_unchecked(
         }
     }
     // Entries of pairs not on one root-to-leaf path are structurally zero: never written,
-    // they keep the zeros of `Data::new`.
+    // they keep the zeros of the first allocation.
 }
 
 /// `C(q, q')` into [`Data::coriolis_matrix`] and `M(q)` into [`Data::mass_matrix`].
@@ -97,6 +99,7 @@ pub fn mass_matrix_dot_unchecked(
 ) {
     coriolis_matrix_unchecked(model, data, q, qdot);
     let n = model.dof();
+    ensure_square(&mut data.mass_dot, n);
     for j in 0..n {
         for i in 0..n {
             data.mass_dot[(i, j)] = data.coriolis[(i, j)] + data.coriolis[(j, i)];

@@ -2,7 +2,7 @@
 
 use nalgebra::DVector;
 
-use super::data::Data;
+use super::data::{Data, ensure_square};
 use super::dimension_check::check;
 use super::error::RobotError;
 use super::forward_kinematics::placement_pass;
@@ -38,6 +38,7 @@ pub(crate) fn crba_backward_step(model: &Model, data: &mut Data, i: usize) {
 pub fn crba_unchecked(model: &Model, data: &mut Data, q: &DVector<f64>) {
     placement_pass(model, data, q);
     let n = model.dof();
+    ensure_square(&mut data.mass, n);
     data.composite[..n].copy_from_slice(&data.body_inertia[..n]);
     for i in (0..n).rev() {
         crba_backward_step(model, data, i);

@@ -6,8 +6,11 @@ use super::model::Model;
 use super::spatial::{Force, Motion, Se3, SpatialInertia};
 
 /// Workspace for the algorithms of one [`Model`] (Pinocchio's `Data`). Build it once with
-/// [`Data::new`]; algorithms then allocate nothing. All spatial quantities are expressed in
-/// the world (root link) frame, at its origin.
+/// [`Data::new`]; algorithms then allocate nothing, except that the dense `n x n` matrices
+/// (`M`, `C`, `Mdot` and the Cholesky factor of `M`) are allocated by the first algorithm
+/// that writes each: a workspace costs O(n) memory until then (a 20,000-link chain would
+/// otherwise take 12.8 GB at load). All spatial quantities are expressed in the world (root
+/// link) frame, at its origin.
 #[derive(Clone, Debug)]
 pub struct Data {
     pub(crate) nv: usize,
@@ -41,7 +44,7 @@ pub struct Data {
 }
 
 impl Data {
-    /// A workspace sized for `model` (allocates).
+    /// A workspace sized for `model` (allocates O(n); the dense matrices come on first use).
     pub fn new(model: &Model) -> Self {
         let n = model.dof();
         Self {
@@ -55,10 +58,10 @@ impl Data {
             body_inertia: vec![SpatialInertia::default(); n],
             composite: vec![SpatialInertia::default(); n],
             composite_b: vec![Matrix6::zeros(); n],
-            mass: DMatrix::zeros(n, n),
-            coriolis: DMatrix::zeros(n, n),
-            mass_dot: DMatrix::zeros(n, n),
-            cholesky: DMatrix::zeros(n, n),
+            mass: DMatrix::zeros(0, 0),
+            coriolis: DMatrix::zeros(0, 0),
+            mass_dot: DMatrix::zeros(0, 0),
+            cholesky: DMatrix::zeros(0, 0),
             tau: DVector::zeros(n),
             coriolis_product: DVector::zeros(n),
             gravity: DVector::zeros(n),
@@ -83,17 +86,18 @@ impl Data {
     }
 
     /// `M(q)` (after [`crba`](super::crba), [`dynamics_terms`](super::dynamics_terms),
-    /// [`coriolis_matrix`](super::coriolis_matrix) or [`forward_dynamics`](super::forward_dynamics)).
+    /// [`coriolis_matrix`](super::coriolis_matrix) or
+    /// [`forward_dynamics`](super::forward_dynamics)); `0 x 0` before the first of them.
     pub fn mass_matrix(&self) -> &DMatrix<f64> {
         &self.mass
     }
 
-    /// `C(q, q')` (after [`coriolis_matrix`](super::coriolis_matrix)).
+    /// `C(q, q')` (after [`coriolis_matrix`](super::coriolis_matrix)); `0 x 0` before.
     pub fn coriolis_matrix(&self) -> &DMatrix<f64> {
         &self.coriolis
     }
 
-    /// `Mdot(q, q')` (after [`mass_matrix_dot`](super::mass_matrix_dot)).
+    /// `Mdot(q, q')` (after [`mass_matrix_dot`](super::mass_matrix_dot)); `0 x 0` before.
     pub fn mass_matrix_dot(&self) -> &DMatrix<f64> {
         &self.mass_dot
     }
@@ -117,5 +121,15 @@ impl Data {
     /// `q''` (after [`forward_dynamics`](super::forward_dynamics)).
     pub fn qddot(&self) -> &DVector<f64> {
         &self.qddot
+    }
+}
+
+/// Gives `m` the shape `n x n` (zeros) unless it has it: the lazy allocation of the dense
+/// matrices of [`Data`]. Entries an algorithm never writes (structural zeros of a tree) stay
+/// zero.
+#[inline]
+pub(crate) fn ensure_square(m: &mut DMatrix<f64>, n: usize) {
+    if m.shape() != (n, n) {
+        *m = DMatrix::zeros(n, n);
     }
 }

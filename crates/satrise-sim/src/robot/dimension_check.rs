@@ -16,12 +16,14 @@ pub(crate) fn check(
     vectors: &[(&'static str, &DVector<f64>)],
 ) -> Result<(), RobotError> {
     let n = model.dof();
+    // The dense matrices are `0 x 0` until first used (see `Data`).
+    let square = |m: &nalgebra::DMatrix<f64>| m.shape() == (n, n) || m.is_empty();
     let data_ok = data.nv == n
         && data.placements.len() == n
-        && data.mass.shape() == (n, n)
-        && data.coriolis.shape() == (n, n)
-        && data.mass_dot.shape() == (n, n)
-        && data.cholesky.shape() == (n, n);
+        && square(&data.mass)
+        && square(&data.coriolis)
+        && square(&data.mass_dot)
+        && square(&data.cholesky);
     if !data_ok {
         return Err(RobotError::DimensionMismatch {
             what: "data",

@@ -3,7 +3,7 @@
 use nalgebra::DVector;
 
 use super::crba::crba_backward_step;
-use super::data::Data;
+use super::data::{Data, ensure_square};
 use super::dimension_check::check;
 use super::error::RobotError;
 use super::forward_kinematics::{gravity_acceleration, motion_pass, placement_pass};
@@ -27,6 +27,7 @@ pub fn dynamics_terms_unchecked(
     qdot: &DVector<f64>,
 ) {
     let n = model.dof();
+    ensure_square(&mut data.mass, n);
     placement_pass(model, data, q);
     motion_pass(model, data, qdot, None, &Motion::zero());
     data.composite[..n].copy_from_slice(&data.body_inertia[..n]);

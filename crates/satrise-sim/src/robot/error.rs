@@ -27,6 +27,38 @@ pub enum RobotError {
         /// The parser's message.
         message: String,
     },
+    /// The URDF text is longer than the limit (checked before parsing).
+    #[error("URDF is {bytes} bytes, more than the limit of {limit} (ModelOptions::max_urdf_bytes)")]
+    TooLarge {
+        /// Length of the text (bytes).
+        bytes: usize,
+        /// The limit (bytes).
+        limit: usize,
+    },
+    /// Elements are nested deeper than the limit (checked before parsing; urdf-rs recurses
+    /// once per level and would overflow the stack).
+    #[error(
+        "URDF element <{element}> is nested {depth} levels deep, more than the limit of {limit} \
+         (ModelOptions::max_urdf_depth)"
+    )]
+    TooDeep {
+        /// The element that went past the limit.
+        element: String,
+        /// Its depth (the `<robot>` root is depth 1).
+        depth: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// The text has more than one root element (a URDF has exactly one `<robot>`).
+    #[error(
+        "URDF has a second root element <{element}> after <{first}> (exactly one <robot> allowed)"
+    )]
+    MultipleRootElements {
+        /// The first root element's name.
+        first: String,
+        /// The second root element's name.
+        element: String,
+    },
     /// The URDF has no `<link>`.
     #[error("URDF has no <link>")]
     NoLinks,
@@ -74,8 +106,8 @@ pub enum RobotError {
         /// The second root link.
         second: String,
     },
-    /// A link's mass is negative or not finite, or zero with a non-zero inertia tensor.
-    #[error("link \"{link}\" has invalid mass {mass} (must be > 0, or 0 with a zero inertia)")]
+    /// A link's mass is negative.
+    #[error("link \"{link}\" has invalid mass {mass} (must be >= 0)")]
     NonPositiveMass {
         /// The link.
         link: String,
@@ -105,6 +137,54 @@ pub enum RobotError {
         /// Which element, e.g. `joint "j1" origin`.
         element: String,
     },
+    /// A number is finite but beyond what the dynamics can use without overflow (a length
+    /// beyond [`MAX_LENGTH`](super::MAX_LENGTH), a mass beyond [`MAX_MASS`](super::MAX_MASS),
+    /// an inertia entry beyond [`MAX_INERTIA`](super::MAX_INERTIA)).
+    #[error("{element} = {value:e} is out of range (|value| <= {limit:e} {unit})")]
+    OutOfRange {
+        /// Which element, e.g. `joint "j1" origin xyz`.
+        element: String,
+        /// The offending value.
+        value: f64,
+        /// The largest magnitude accepted.
+        limit: f64,
+        /// The unit of `value` and `limit`.
+        unit: &'static str,
+    },
+    /// A revolute or prismatic joint has no `<limit>`, or a `<limit>` without `effort` or
+    /// `velocity` (both required, as in urdfdom; `lower` and `upper` default to `0`).
+    #[error(
+        "{kind} joint \"{joint}\" has no {missing} (required for revolute and prismatic joints)"
+    )]
+    MissingLimit {
+        /// The joint.
+        joint: String,
+        /// Its URDF type.
+        kind: &'static str,
+        /// What is missing: `"<limit>"`, `"<limit effort>"` or `"<limit velocity>"`.
+        missing: &'static str,
+    },
+    /// A joint's `<limit lower>` is above its `upper`.
+    #[error("joint \"{joint}\" has <limit lower=\"{lower}\"> above upper=\"{upper}\"")]
+    LimitsReversed {
+        /// The joint.
+        joint: String,
+        /// `lower` as given.
+        lower: f64,
+        /// `upper` as given.
+        upper: f64,
+    },
+    /// A joint's `<limit effort|velocity>` or `<dynamics damping|friction>` is negative.
+    #[error("joint \"{joint}\" has negative {attribute} = {value} (must be >= 0)")]
+    NegativeJointParameter {
+        /// The joint.
+        joint: String,
+        /// `"<limit effort>"`, `"<limit velocity>"`, `"<dynamics damping>"` or
+        /// `"<dynamics friction>"`.
+        attribute: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// A movable joint's axis is zero.
     #[error("joint \"{joint}\" has a zero axis")]
     ZeroAxis {
@@ -133,6 +213,14 @@ pub enum RobotError {
     #[error("{role} joint \"{joint}\" is a fixed joint")]
     NotMovable {
         /// The name given.
+        joint: String,
+        /// `"actuated"` or `"locked"`.
+        role: &'static str,
+    },
+    /// A joint listed twice among the actuated (or the locked) joints.
+    #[error("{role} joint \"{joint}\" is listed twice")]
+    RepeatedJoint {
+        /// The name given twice.
         joint: String,
         /// `"actuated"` or `"locked"`.
         role: &'static str,

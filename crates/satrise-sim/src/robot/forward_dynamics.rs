@@ -2,7 +2,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::data::Data;
+use super::data::{Data, ensure_square};
 use super::dimension_check::check;
 use super::dynamics_terms::dynamics_terms_unchecked;
 use super::error::RobotError;
@@ -88,6 +88,7 @@ pub fn forward_dynamics_unchecked(
     {
         *x = t - c - g - f;
     }
+    ensure_square(&mut data.cholesky, model.dof());
     if !cholesky_into(&data.mass, &mut data.cholesky) {
         return false;
     }

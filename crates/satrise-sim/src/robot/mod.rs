@@ -46,6 +46,7 @@ pub mod spatial;
 pub mod synthetic;
 mod urdf_loader;
 mod urdf_plant;
+mod urdf_prescan;
 
 pub use coriolis_matrix::{
     coriolis_matrix, coriolis_matrix_unchecked, mass_matrix_dot, mass_matrix_dot_unchecked,
@@ -60,6 +61,10 @@ pub use forward_kinematics::{forward_kinematics, forward_kinematics_unchecked};
 pub use friction::{friction, friction_unchecked};
 pub use gravity::{gravity, gravity_unchecked};
 pub use model::{JointKind, Model};
-pub use model_options::{DEFAULT_FRICTION_SHARPNESS, DEFAULT_GRAVITY, ModelOptions};
+pub use model_options::{
+    DEFAULT_FRICTION_SHARPNESS, DEFAULT_GRAVITY, DEFAULT_MAX_URDF_BYTES, DEFAULT_MAX_URDF_DEPTH,
+    JointOrder, ModelOptions,
+};
 pub use rnea::{coriolis_product, coriolis_product_unchecked, rnea, rnea_unchecked};
+pub use urdf_loader::{MAX_INERTIA, MAX_LENGTH, MAX_MASS, parse_urdf};
 pub use urdf_plant::UrdfPlant;

@@ -67,6 +67,8 @@ pub struct Model {
     pub(crate) coulomb: Vec<f64>,
     pub(crate) friction_sharpness: f64,
     pub(crate) gravity: Vector3<f64>,
+    pub(crate) auto_locked: Vec<String>,
+    pub(crate) warnings: Vec<String>,
 }
 
 impl Model {
@@ -166,5 +168,22 @@ impl Model {
     /// Gravity acceleration in the world (root link) frame (m/s^2).
     pub fn gravity(&self) -> &Vector3<f64> {
         &self.gravity
+    }
+
+    /// Movable joints the loader locked at `0` because nothing they move has mass or
+    /// rotational inertia (their column of `M(q)` would be zero, so `M` singular); only when
+    /// [`ModelOptions::actuated`](super::ModelOptions) is `None` (naming such a joint as
+    /// actuated is an error). Pinocchio keeps them, with a singular `M`; lock them there too
+    /// (`buildReducedModel`) to compare. Also listed in [`Model::warnings`].
+    pub fn auto_locked_joints(&self) -> &[String] {
+        &self.auto_locked
+    }
+
+    /// What the loader changed or accepted that deserves a look, one sentence each: joints
+    /// locked because they move no mass, and (with
+    /// [`ModelOptions::accept_indefinite_inertia`](super::ModelOptions)) indefinite inertias.
+    /// Empty for a clean URDF.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 }
