@@ -34,6 +34,11 @@ pub struct DesignSpec<T> {
     pub gamma2: Option<T>,
     /// Fixed beta, or `None` (chosen from (26)).
     pub beta: Option<T>,
+    /// A torque-ripple budget `(budget, period)`: at most `budget` N m peak to peak on every
+    /// joint at control period `period` s ([`crate::ripple`]). beta is then chosen as large
+    /// as the margin asks but no larger than the budget allows (still above (26)'s
+    /// right-hand side), or [`GainError::RippleBudget`] when (26) alone exceeds the budget.
+    pub ripple: Option<(T, T)>,
 }
 
 impl<T: RealField + Copy> DesignSpec<T> {
@@ -51,6 +56,7 @@ impl<T: RealField + Copy> DesignSpec<T> {
             alpha3: None,
             gamma2: None,
             beta: None,
+            ripple: None,
         }
     }
 }
@@ -249,13 +255,7 @@ where
         }
     }
     let beta_rhs = spec.bounds.zeta_nd1 + spec.bounds.zeta_nd2 / a3;
-    let beta = fixed_beta.unwrap_or_else(|| {
-        if beta_rhs > T::zero() {
-            margin * beta_rhs / g_min
-        } else {
-            one
-        }
-    });
+    let beta = choose_beta(spec, &gamma1, beta_rhs, g_min, fixed_beta)?;
     let gains = Gains::new(a1, a2, a3, gamma1, g2, beta)?;
     let report = check_conditions(&gains, &spec.bounds, zeta, frac)?;
     if let Some(c) = report.checks.iter().find(|c| !c.holds()) {
@@ -272,4 +272,42 @@ where
         zeta,
         report,
     })
+}
+
+/// beta from (26) with the margin (or the caller's), lowered to the torque-ripple budget's
+/// largest beta when one is given ([`crate::ripple`]); [`GainError::RippleBudget`] when that
+/// is not above (26)'s right-hand side `beta_rhs / g_min` (or below a fixed beta).
+fn choose_beta<T: RealField + Copy, D: Dim>(
+    spec: &DesignSpec<T>,
+    gamma1: &OVector<T, D>,
+    beta_rhs: T,
+    g_min: T,
+    fixed_beta: Option<T>,
+) -> Result<T, GainError>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    let margin = spec.margin;
+    let beta = fixed_beta.unwrap_or_else(|| {
+        if beta_rhs > T::zero() {
+            margin * beta_rhs / g_min
+        } else {
+            T::one()
+        }
+    });
+    let Some((budget, period)) = spec.ripple else {
+        return Ok(beta);
+    };
+    let budget = check_gain(budget, Param::RippleBudget)?;
+    let period = check_gain(period, Param::Period)?;
+    let g_max = gamma1.iter().fold(T::zero(), |m, &g| m.max(g));
+    let beta_max = crate::ripple::beta_for_ripple(g_max, budget, period);
+    if beta <= beta_max {
+        Ok(beta)
+    } else if fixed_beta.is_some() || beta_max * g_min <= beta_rhs {
+        // (26) is strict: beta must stay above its right-hand side.
+        Err(GainError::RippleBudget)
+    } else {
+        Ok(beta_max)
+    }
 }

@@ -193,6 +193,10 @@ pub enum Param {
     Limit,
     /// The number of joints of a baseline (at least 1).
     Dof,
+    /// The designer's torque-ripple budget (N m peak to peak, [`crate::ripple`]).
+    RippleBudget,
+    /// The control period `T` of the ripple budget (s).
+    Period,
 }
 
 impl Param {
@@ -218,6 +222,8 @@ impl Param {
             Self::SatD => "s_d",
             Self::Limit => "limit",
             Self::Dof => "dof",
+            Self::RippleBudget => "ripple_budget",
+            Self::Period => "period",
         }
     }
 }
@@ -297,6 +303,9 @@ pub enum GainError {
         /// The Routh-Hurwitz inequality that cannot hold.
         condition: Condition,
     },
+    /// The torque-ripple budget cannot be met at the given period: (26) needs a beta whose
+    /// ripple `gamma1_max beta T` ([`crate::ripple`]) exceeds it.
+    RippleBudget,
 }
 
 impl fmt::Display for GainError {
@@ -333,6 +342,11 @@ impl fmt::Display for GainError {
                     condition.text()
                 ),
             },
+            Self::RippleBudget => f.write_str(
+                "the torque-ripple budget cannot be met at this period: beta from (26) \
+                 gives a ripple gamma1_max beta T above it (raise the budget, shorten the \
+                 period, or lower the bounds zeta_Nd1, zeta_Nd2)",
+            ),
         }
     }
 }

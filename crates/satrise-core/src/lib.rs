@@ -88,6 +88,7 @@ pub mod hurwitz;
 pub mod law;
 mod lifecycle;
 pub mod math;
+pub mod ripple;
 pub mod spd;
 
 pub use baselines::{
@@ -101,6 +102,7 @@ pub use error::{Condition, Error, GainError, Input, Param, Signal};
 pub use gains::Gains;
 pub use hurwitz::{HurwitzCheck, hurwitz_check, linearisation};
 pub use law::{Law, Sample, Signals, State};
+pub use ripple::{beta_for_ripple, torque_ripple, torque_variation_rate};
 
 /// A controller with `N` joints fixed at compile time (no allocation).
 pub type SSatRise<T, const N: usize> = SatRise<T, nalgebra::Const<N>>;

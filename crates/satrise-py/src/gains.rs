@@ -530,6 +530,7 @@ pub fn design_gains(
         alpha3: convert::opt_real(alpha3, "alpha3")?,
         gamma2: convert::opt_real(gamma2, "gamma2")?,
         beta: convert::opt_real(beta, "beta")?,
+        ripple: None,
     };
     let d = satrise_core::design_gains(g1, &spec).map_err(|e| errors::gain(py, e))?;
     Ok(Design {
