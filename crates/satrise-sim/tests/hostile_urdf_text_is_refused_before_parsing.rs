@@ -106,11 +106,17 @@ fn a_long_chain_loads_without_dense_matrices() {
     let n = 5_000;
     let plant = UrdfPlant::from_urdf_str(&chain(n), &ModelOptions::default()).unwrap();
     assert_eq!(plant.dof(), n);
-    let ws = plant.workspace();
+    let mut ws = plant.workspace();
     // O(n) at load: the n x n matrices are not there yet.
     assert_eq!(ws.mass_matrix().shape(), (0, 0));
     assert_eq!(ws.coriolis_matrix().shape(), (0, 0));
     assert_eq!(ws.mass_matrix_dot().shape(), (0, 0));
+    // Forward dynamics at this size is O(n) and needs none of them either.
+    let q = DVector::from_element(n, 0.01);
+    let mut qdd = DVector::zeros(n);
+    assert!(plant.forward_dynamics(&mut ws, &q, &q, &q, &mut qdd));
+    assert!(qdd.iter().all(|x| x.is_finite()));
+    assert_eq!(ws.mass_matrix().shape(), (0, 0));
 }
 
 #[test]

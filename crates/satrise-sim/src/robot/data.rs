@@ -1,6 +1,6 @@
 //! The [`Data`] workspace: every buffer the algorithms write, preallocated from a [`Model`].
 
-use nalgebra::{DMatrix, DVector, Matrix6};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 
 use super::model::Model;
 use super::spatial::{Force, Motion, Se3, SpatialInertia};
@@ -32,6 +32,18 @@ pub struct Data {
     pub(crate) composite: Vec<SpatialInertia>,
     /// Composite Coriolis splitting matrices `B` (world frame).
     pub(crate) composite_b: Vec<Matrix6<f64>>,
+    /// Articulated-body inertias `I^A_i` (world frame).
+    pub(crate) articulated: Vec<Matrix6<f64>>,
+    /// Articulated bias forces `p^A_i` (world frame).
+    pub(crate) bias: Vec<Vector6<f64>>,
+    /// ABA's `U_i = I^A_i S_i`.
+    pub(crate) aba_u: Vec<Vector6<f64>>,
+    /// ABA's `D_i = S_i^T U_i`.
+    pub(crate) aba_d: Vec<f64>,
+    /// ABA's `u_i = tau_i - S_i^T p^A_i`.
+    pub(crate) aba_bias_u: Vec<f64>,
+    /// ABA's body accelerations (world frame, with the base at `(-g, 0)`).
+    pub(crate) aba_a: Vec<Vector6<f64>>,
     pub(crate) mass: DMatrix<f64>,
     pub(crate) coriolis: DMatrix<f64>,
     pub(crate) mass_dot: DMatrix<f64>,
@@ -58,6 +70,12 @@ impl Data {
             body_inertia: vec![SpatialInertia::default(); n],
             composite: vec![SpatialInertia::default(); n],
             composite_b: vec![Matrix6::zeros(); n],
+            articulated: vec![Matrix6::zeros(); n],
+            bias: vec![Vector6::zeros(); n],
+            aba_u: vec![Vector6::zeros(); n],
+            aba_d: vec![0.0; n],
+            aba_bias_u: vec![0.0; n],
+            aba_a: vec![Vector6::zeros(); n],
             mass: DMatrix::zeros(0, 0),
             coriolis: DMatrix::zeros(0, 0),
             mass_dot: DMatrix::zeros(0, 0),
@@ -118,7 +136,7 @@ impl Data {
         &self.gravity
     }
 
-    /// `q''` (after [`forward_dynamics`](super::forward_dynamics)).
+    /// `q''` (after [`forward_dynamics`](super::forward_dynamics) or [`aba`](super::aba)).
     pub fn qddot(&self) -> &DVector<f64> {
         &self.qddot
     }

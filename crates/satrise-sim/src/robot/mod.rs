@@ -16,7 +16,8 @@
 //! | [`dynamics_terms`] | `M`, `C q'` and `G` in one pass |
 //! | [`coriolis_matrix`] | [`Data::coriolis_matrix`] (Christoffel-consistent) and `M` |
 //! | [`mass_matrix_dot`] | [`Data::mass_matrix_dot`] = `C + C^T` |
-//! | [`forward_dynamics`] | [`Data::qddot`] (CRBA + Cholesky) |
+//! | [`forward_dynamics`] | [`Data::qddot`] (CRBA + Cholesky, O(n d + n^3)) |
+//! | [`aba`] | [`Data::qddot`] (articulated-body algorithm, O(n)) |
 //! | [`energy`] | returned |
 //!
 //! [`friction`] is the smooth URDF friction `fd q' + fs tanh(k q')` and [`UrdfPlant`] puts it
@@ -28,6 +29,7 @@
 //! depth-first order of [`Model::joint_names`]. Out of scope: floating bases, multi-DoF
 //! joints, closed loops, mimic coupling, collision geometry.
 
+mod aba;
 mod coriolis_matrix;
 mod crba;
 mod data;
@@ -48,6 +50,7 @@ mod urdf_loader;
 mod urdf_plant;
 mod urdf_prescan;
 
+pub use aba::{aba, aba_unchecked};
 pub use coriolis_matrix::{
     coriolis_matrix, coriolis_matrix_unchecked, mass_matrix_dot, mass_matrix_dot_unchecked,
 };

@@ -41,6 +41,30 @@ pub fn serial_arm_urdf(dof: usize) -> String {
     s
 }
 
+/// A serial chain of `dof` continuous joints with axes alternating x, y, x, ..., links
+/// 0.1 m apart of 1 kg each (centre of mass 0.05 m along the link, a full inertia tensor), and
+/// no friction: every link keeps its mass at any length, unlike [`serial_arm_urdf`] whose
+/// masses decay (and print as zero beyond about 30 links). For scaling benchmarks and tests.
+/// Deterministic.
+pub fn uniform_chain_urdf(dof: usize) -> String {
+    let mut s = String::from(
+        "<?xml version=\"1.0\"?>\n<robot name=\"uniform_chain\">\n  <link name=\"link0\"/>\n",
+    );
+    for i in 1..=dof {
+        let axis = if i % 2 == 1 { "1 0 0" } else { "0 1 0" };
+        let _ = write!(
+            s,
+            "  <link name=\"link{i}\"><inertial><origin xyz=\"0.002 -0.001 0.05\"/><mass value=\"1\"/>\
+             <inertia ixx=\"0.001\" ixy=\"0.0001\" ixz=\"-0.00005\" iyy=\"0.0009\" iyz=\"0.00002\" izz=\"0.0005\"/></inertial></link>\n  \
+             <joint name=\"joint{i}\" type=\"continuous\"><parent link=\"link{}\"/><child link=\"link{i}\"/>\
+             <origin xyz=\"0 0 0.1\"/><axis xyz=\"{axis}\"/></joint>\n",
+            i - 1
+        );
+    }
+    s.push_str("</robot>\n");
+    s
+}
+
 /// The planar two-link direct-drive arm of [`crate::plants::TwoLinkArm`] as URDF: two links
 /// rotating about parallel vertical axes (gravity along the axes, so `G = 0`), with masses,
 /// centres of mass and inertias chosen so that `M(q)` equals the arm's

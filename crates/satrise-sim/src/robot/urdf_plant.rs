@@ -6,6 +6,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::plant::Plant;
 
+use super::aba::aba_unchecked;
 use super::coriolis_matrix::mass_matrix_dot_unchecked;
 use super::crba::crba_unchecked;
 use super::data::Data;
@@ -18,6 +19,8 @@ use super::model::Model;
 use super::model_options::ModelOptions;
 use super::rnea::{coriolis_product_unchecked, rnea_unchecked};
 
+const ABA_MIN_DOF_VALUE: usize = 12;
+
 /// A rigid-body plant built from a URDF: `M(q) q'' + C(q, q') q' + G(q) + F(q') = tau`, with
 /// the Christoffel-consistent `C` (`Vm` of the paper) and the smooth URDF friction `F`.
 /// Its workspace is the model's [`Data`].
@@ -27,6 +30,12 @@ pub struct UrdfPlant {
 }
 
 impl UrdfPlant {
+    /// From this many joints on, [`Plant::forward_dynamics`] uses the articulated-body
+    /// algorithm ([`aba`](super::aba), O(n)) instead of CRBA + Cholesky
+    /// ([`forward_dynamics`](super::forward_dynamics), O(n d + n^3)): the measured crossover
+    /// (`cargo bench --bench dynamics -- forward_dynamics_crossover`, serial chains).
+    pub const ABA_MIN_DOF: usize = ABA_MIN_DOF_VALUE;
+
     /// Wraps a model.
     pub fn new(model: Model) -> Self {
         Self { model }
@@ -125,7 +134,11 @@ impl Plant for UrdfPlant {
         tau: &DVector<f64>,
         out: &mut DVector<f64>,
     ) -> bool {
-        let ok = forward_dynamics_unchecked(&self.model, ws, q, qdot, tau, true);
+        let ok = if self.model.dof() >= Self::ABA_MIN_DOF {
+            aba_unchecked(&self.model, ws, q, qdot, tau, true)
+        } else {
+            forward_dynamics_unchecked(&self.model, ws, q, qdot, tau, true)
+        };
         if ok {
             out.copy_from(&ws.qddot);
         }
