@@ -1,6 +1,11 @@
 //! The `satrise` binary itself: `satrise run` with no scenario exits 0, prints the summary and
 //! writes the log and the plots; a missing scenario file exits non-zero with a clear message.
-#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::indexing_slicing
+)]
 
 use std::process::Command;
 

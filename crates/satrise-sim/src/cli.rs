@@ -126,6 +126,14 @@ pub struct GainsArgs {
     /// Designer margin (> 1).
     #[arg(long, default_value_t = 1.5)]
     pub margin: f64,
+    /// Control period T in s for the sampled limit cycle's torque ripple (default: the
+    /// scenario's `simulation.period` with --scenario, else 0.001).
+    #[arg(long)]
+    pub period: Option<f64>,
+    /// Design for at most this torque ripple, N m peak to peak on every joint at the period
+    /// (beta lowered to it within (26), or an error saying the budget cannot be met).
+    #[arg(long)]
+    pub ripple_budget: Option<f64>,
 }
 
 /// Runs the CLI on `args` (without the program name), writing to `out`/`err`; returns the
@@ -675,6 +683,7 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
         }
         None => (None, None),
     };
+    let period = gains_period(a)?;
     let gamma1 = if a.gamma1.is_empty() {
         scenario_gamma1.ok_or("--gamma1 is required (or --scenario with a satrise controller)")?
     } else {
@@ -712,6 +721,7 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
         let r = check_conditions(&g, &bounds, zeta, 0.5).map_err(|e| e.to_string())?;
         let _ = write!(out, "{}", conditions_table(&r, zeta));
         let _ = write!(out, "{}", origin_rate_line(&g, bounds.m_lower));
+        let _ = write!(out, "{}", ripple_line(&g, period));
         let _ = write!(out, "{}", certificate_lines(&g));
         let _ = writeln!(out, "all conditions hold: {}", yes_no(r.all_hold()));
         let _ = writeln!(out, "linearisation Hurwitz: {}", yes_no(r.is_hurwitz()));
@@ -732,6 +742,7 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
         alpha3: a.alpha3,
         gamma2: a.gamma2,
         beta: a.beta,
+        ripple: a.ripple_budget.map(|b| (b, period)),
         ..DesignSpec::new(bounds)
     };
     let d = if a.max_decay {
@@ -752,6 +763,7 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
     );
     let _ = write!(out, "{}", conditions_table(&d.report, d.zeta));
     let _ = write!(out, "{}", origin_rate_line(g, bounds.m_lower));
+    let _ = write!(out, "{}", ripple_line(g, period));
     let _ = write!(out, "{}", certificate_lines(g));
     Ok(())
 }
@@ -806,6 +818,37 @@ fn certificate_lines(_: &Gains<f64, Dyn>) -> String {
 }
 
 /// The local analysis of `V_L` (`satrise_sim::lyapunov`) for gains at inertia `m_lower`.
+/// The control period of `gains`: `--period`, the scenario's, or 1 ms; finite and > 0.
+fn gains_period(a: &GainsArgs) -> Result<f64, String> {
+    let period = match (a.period, &a.scenario) {
+        (Some(t), _) => t,
+        (None, Some(p)) => {
+            crate::scenario::Scenario::from_file(p)
+                .map_err(|e| e.to_string())?
+                .simulation
+                .period
+        }
+        (None, None) => 1e-3,
+    };
+    if period.is_finite() && period > 0.0 {
+        Ok(period)
+    } else {
+        Err(format!("--period must be finite and > 0, got {period}"))
+    }
+}
+
+/// The sampled limit cycle's size ([`satrise_core::ripple`]).
+fn ripple_line(g: &Gains<f64, Dyn>, period: f64) -> String {
+    let ripple = satrise_core::torque_ripple(g, period);
+    let rate = satrise_core::torque_variation_rate(g);
+    format!(
+        "sampled at T = {period} s: torque ripple gamma1_i beta T = {:.4?} N m peak to peak, \
+         total variation gamma1_i beta = {:.1?} N m/s (the limit cycle of beta sgn(e2))\n",
+        ripple.as_slice(),
+        rate.as_slice()
+    )
+}
+
 fn origin_rate_line(g: &Gains<f64, Dyn>, m_lower: f64) -> String {
     let rate = crate::lyapunov::origin_rate_of(g, m_lower);
     let verdict = if rate > 0.0 {
