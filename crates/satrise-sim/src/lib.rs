@@ -49,7 +49,7 @@ pub mod robot;
 pub mod run_files;
 pub mod scenario;
 pub mod simulate;
-pub mod smoothness;
 pub mod sink;
+pub mod smoothness;
 pub mod sublevel;
 pub mod trajectory;

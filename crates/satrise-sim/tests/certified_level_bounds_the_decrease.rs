@@ -47,7 +47,10 @@ fn the_field_linearises_to_a() {
         let a = linearisation(g[0], g[1], g[2], g[3], g[4]);
         let z = Vector4::from_fn(|_, _| rng.standard_normal()) * 1e-6;
         let lin = a * z;
-        assert!((scalar_field(&jg, &z) - lin).norm() <= 1e-5 * lin.norm(), "{g:?}");
+        assert!(
+            (scalar_field(&jg, &z) - lin).norm() <= 1e-5 * lin.norm(),
+            "{g:?}"
+        );
     }
 }
 
@@ -70,7 +73,11 @@ fn v_c_decreases_inside_the_level_and_not_beyond_it() {
         for _ in 0..20_000 {
             let frac = rng.uniform_open0();
             let z = on_level(&mut rng, &c.x, level * frac * 0.999);
-            assert!(rate(&z) < 0.0, "{g:?}: V_c' >= 0 at z'Xz = {}", z.dot(&(c.x * z)));
+            assert!(
+                rate(&z) < 0.0,
+                "{g:?}: V_c' >= 0 at z'Xz = {}",
+                z.dot(&(c.x * z))
+            );
         }
         if level < 1e6 {
             // Just beyond the level, some direction has V_c' >= 0 (the search's worst one
