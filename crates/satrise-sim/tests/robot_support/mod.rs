@@ -42,6 +42,41 @@ pub fn run_reference(args: &[&str]) -> String {
     String::from_utf8(output.stdout).unwrap_or_else(|e| panic!("non-UTF-8 output: {e}"))
 }
 
+/// Runs the reference script with `args`, writing `stdin` to it; panics with an install hint
+/// on any failure.
+pub fn run_reference_with_input(args: &[&str], stdin: &str) -> String {
+    use std::io::Write as _;
+    let py = python();
+    let mut child = Command::new(&py)
+        .arg(reference_script())
+        .args(args)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot run `{py}` ({e}): {INSTALL_HINT}"));
+    let mut input = child
+        .stdin
+        .take()
+        .unwrap_or_else(|| panic!("no stdin for `{py}`"));
+    let text = stdin.to_owned();
+    let writer = std::thread::spawn(move || input.write_all(text.as_bytes()));
+    let output = child
+        .wait_with_output()
+        .unwrap_or_else(|e| panic!("`{py}` failed: {e}"));
+    writer
+        .join()
+        .unwrap_or_else(|_| panic!("stdin writer panicked"))
+        .unwrap_or_else(|e| panic!("cannot write to `{py}`: {e}"));
+    assert!(
+        output.status.success(),
+        "`{py} pinocchio_reference.py {}` failed:\n{}\n{INSTALL_HINT}",
+        args.join(" "),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8(output.stdout).unwrap_or_else(|e| panic!("non-UTF-8 output: {e}"))
+}
+
 /// The example-robot-data `robots/` directory (from the pip package), panicking with an install
 /// hint when it is missing.
 pub fn robots_dir() -> PathBuf {
