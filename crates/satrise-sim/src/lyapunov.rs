@@ -23,9 +23,13 @@
 //! (20) makes the right side of (38) negative near the origin, the domain `D` of (30) contains
 //! no neighbourhood of it, and the theorem says nothing about that plant.
 //!
-//! It is positive for every gain set satisfying (25) once `m >= 0.62` (SI units; (25) adds
+//! It is positive for every gain set satisfying (25) once `m > 0.1564` (SI units; (25) adds
 //! `1/2` to `gamma1^2 zeta^2 / 4`, so the conditions are not invariant to the choice of
-//! units). The 2x2 minor on `(s, r)` must be `>= 0`:
+//! units). That supremum comes from the full `Q`, maximised over the gains by the test
+//! `tests/inertia_supremum_of_a_decreasing_v_l.rs`; it is approached at the boundary of (25)
+//! (`a1 -> 1/2`, `a2 -> 0`, `4 g2 (a3 - 1/2) -> g1^2`, `g1 = 3.82`, `g2 = 1.94`) and not
+//! attained. A weaker bound, `0.619`, follows by hand from the 2x2 minor on `(s, r)`, which
+//! must be `>= 0`:
 //! `4 g2 m (g1 - c4) >= c3^2`. Now (25) gives `g2 > 1/zeta^2 > g1^2 / (4 (a3 - 1/2))`, and with
 //! `d = g1 - c4 > 0`, `g1 > d + 1 + (a3 - 1/2)`, so `g2 > d + 1` by AM-GM; and
 //! `c3 / m > g2^2 + g2/2 - 3/4` since `a1 > 1/2`. The minor then needs
