@@ -16,7 +16,8 @@
     clippy::expect_used,
     clippy::panic,
     clippy::indexing_slicing,
-    reason = "tests fail loudly"
+    clippy::too_many_lines,
+    reason = "tests fail loudly; one pass over every robot"
 )]
 
 mod robot_support;
@@ -146,14 +147,14 @@ fn every_example_robot_data_robot_matches_pinocchio() {
         };
         let model =
             Model::from_urdf_file(&full, &options).unwrap_or_else(|e| panic!("{path}: {e}"));
-        if !options.accept_indefinite_inertia {
-            let strict = Model::from_urdf_file(&full, &ModelOptions::default());
-            assert!(strict.is_ok(), "{path}: {:?}", strict.err());
-        } else {
+        if options.accept_indefinite_inertia {
             assert!(matches!(
                 Model::from_urdf_file(&full, &ModelOptions::default()),
                 Err(RobotError::InertiaNotPositiveSemidefinite { .. })
             ));
+        } else {
+            let strict = Model::from_urdf_file(&full, &ModelOptions::default());
+            assert!(strict.is_ok(), "{path}: {:?}", strict.err());
         }
         // The file order is a permutation of Pinocchio's.
         let file_order = Model::from_urdf_file(
@@ -216,7 +217,7 @@ fn every_example_robot_data_robot_matches_pinocchio() {
                 format!("  (locked: {})", model.auto_locked_joints().join(", "))
             }
         );
-        if worst[..6].iter().any(|e| !(*e < TOL)) || !(worst[6] < 1e-9) {
+        if worst[..6].iter().any(|e| *e >= TOL) || worst[6] >= 1e-9 {
             failures.push(format!("{path}: {worst:?}"));
         }
     }
