@@ -5,9 +5,11 @@
 
 Rows (ratio column = peer time / satrise time, so > 1 means satrise is faster):
 
-1. the controller update (n = 2, n = 7, f64): `satrise.Controller.update` called from Python,
-   and the Rust-only criterion median when `cargo bench --bench controller` has been run,
-   against a plain NumPy implementation of the same law (verified to 1e-12 first);
+1. the controller update (n = 2, n = 7, f64): `satrise.Controller.update` and the
+   allocation-free `update_into(out, ...)` called from Python, and the Rust-only criterion
+   median when `cargo bench --bench controller` has been run, against a plain NumPy
+   implementation of the same law and (when numba is installed) a Numba `@njit` function
+   writing into `out` (both verified to 1e-12 first);
 2. the default two-link scenario (20 s at 1 kHz, monitor off): `satrise.simulate` against the
    same loop in NumPy (the NumPy controller and a NumPy RK4 of the arm);
 3. dynamics of the synthetic 7-DoF arm and of the Panda (fingers locked) against Pinocchio,
@@ -270,6 +272,58 @@ def random_inputs(rng, n):
     return vec(0.5), vec(), vec(0.5), vec(), M, Mdot
 
 
+_NUMBA_UPDATE = None
+
+
+def numba_update():
+    """The law of NumpySatRise as one Numba `@njit` function updating (w, s) and writing the
+    torque into `out` in place (checked against satrise before it is timed)."""
+    global _NUMBA_UPDATE
+    if _NUMBA_UPDATE is not None:
+        return _NUMBA_UPDATE
+    from numba import njit
+
+    @njit(fastmath=False, error_model="numpy", cache=False)
+    def update(w, s, g1, a1, a2, a3, g2, beta, q, qdot, qd, qd_dot, M, Mdot, dt, out):
+        n = q.shape[0]
+        x = np.empty(n)
+        e2 = np.empty(n)
+        t1 = np.empty(n)
+        for i in range(n):
+            e1 = qd[i] - q[i]
+            t1[i] = np.tanh(e1)
+            e2[i] = (qd_dot[i] - qdot[i]) + a1 * t1[i] + s[i]
+            t2 = np.tanh(e2[i])
+            x[i] = g1[i] * (a2 * t2 + (a3 + g2) * e2[i] + a1 * (1.0 - t1[i] * t1[i]) * e2[i])
+        for i in range(n):
+            acc = 0.0
+            for j in range(n):
+                acc += M[i, j] * x[j] - Mdot[i, j] * (g1[j] * e2[j])
+            h = acc / g1[i] + beta * np.sign(e2[i])
+            s_dot = -g1[i] * e2[i] + t1[i] - g2 * s[i]
+            w[i] = min(1.0, max(-1.0, w[i] + dt * h))
+            s[i] = min(1.0, max(-1.0, s[i] + dt * s_dot))
+            out[i] = g1[i] * w[i]
+
+    _NUMBA_UPDATE = update
+    return update
+
+
+def check_numba_update(a1, a2, a3, g2, beta, rng) -> float:
+    """max |u_numba - u_satrise| over 20 consecutive random updates at n = 2 and 7."""
+    nb = numba_update()
+    worst = 0.0
+    for n in (2, 7):
+        gamma1 = [30.0, 8.0] if n == 2 else [90.0, 80.0, 70.0, 60.0, 50.0, 40.0, 30.0]
+        ours = satrise.Controller(satrise.Gains(a1, a2, a3, gamma1, g2, beta))
+        w, s, g1, out = np.zeros(n), np.zeros(n), np.array(gamma1), np.zeros(n)
+        for _ in range(20):
+            args = random_inputs(rng, n)
+            nb(w, s, g1, a1, a2, a3, g2, beta, *args, 1e-3, out)
+            worst = max(worst, float(np.max(np.abs(out - ours.update(*args, 1e-3)))))
+    return worst
+
+
 def bench_controller(crit, quick):
     base = load_toml(SCENARIOS / "default.toml")["controller"]
     a1, a2, a3, _, g2, beta = gains_of(base)
@@ -291,6 +345,12 @@ def bench_controller(crit, quick):
                  "updates, n = 2 and 7)")
     row("controller check: max abs(u_numpy - u_satrise), 120 random updates", "",
         f"{worst:.1e} N m (tolerance 1e-12)")
+    if HAVE["numba"]:
+        worst_nb = check_numba_update(a1, a2, a3, g2, beta, rng)
+        if worst_nb > 1e-12:
+            raise SystemExit(f"Numba controller disagrees with satrise: max |du| = {worst_nb:.3e}")
+        row("controller check: max abs(u_numba - u_satrise), 40 random updates", "",
+            f"{worst_nb:.1e} N m (tolerance 1e-12)")
     for n in (2, 7):
         gamma1 = base["gamma1"] if n == 2 else [90.0, 80.0, 70.0, 60.0, 50.0, 40.0, 30.0]
         args = random_inputs(np.random.default_rng(n), n)
@@ -304,6 +364,22 @@ def bench_controller(crit, quick):
             fmt_time(t_py), f"NumPy {fmt_time(t_np)}", ratio(t_np, t_py))
         row(f"controller update n = {n}, f64, from Python (`check_m=False`)",
             fmt_time(t_py_u), f"NumPy {fmt_time(t_np)}", ratio(t_np, t_py_u))
+        out = np.zeros(n)
+        t_into = per_call(lambda: ours.update_into(out, *args, 1e-3), rep)
+        row(f"controller `update_into(out, ...)` n = {n}, f64, from Python (SPD check on)",
+            fmt_time(t_into), f"NumPy {fmt_time(t_np)}", ratio(t_np, t_into))
+        if HAVE["numba"]:
+            nb_update = numba_update()
+            w, s = np.zeros(n), np.zeros(n)
+            g1 = np.broadcast_to(np.asarray(gamma1, dtype=float), (n,)).copy()
+            call = lambda: nb_update(w, s, g1, a1, a2, a3, g2, beta, *args, 1e-3, out)  # noqa: E731
+            call()
+            t_nb = per_call(call, rep)
+            row(f"controller update n = {n}, f64: a Numba `@njit` function writing into `out` "
+                "(no SPD check) against `update_into`", fmt_time(t_into), f"Numba {fmt_time(t_nb)}",
+                ratio(t_nb, t_into))
+        else:
+            row(f"controller update n = {n}, Numba", "", "skipped: numba missing (pip install numba)")
         key = f"controller_update/f64/n={n}/checked/derived"
         if key in crit:
             t_rs = crit[key] * 1e-9

@@ -2,8 +2,7 @@
 
 use nalgebra::{DMatrix, DVector};
 use numpy::{
-    PyArray1, PyArrayDescrMethods, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2,
-    PyUntypedArray, PyUntypedArrayMethods,
+    PyArray1, PyArray2, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -54,10 +53,13 @@ fn fill_vector(
     obj: &Bound<'_, PyAny>,
     name: &str,
 ) -> PyResult<()> {
-    if let Ok(a) = obj.extract::<PyReadonlyArray1<'_, f64>>() {
-        let a = a.as_array();
+    // Element by element: `get_owned` reads without NumPy's borrow tracking, which costs
+    // more than the copy at these sizes.
+    if let Ok(a) = obj.cast::<PyArray1<f64>>() {
         if a.len() == dst.len() {
-            dst.iter_mut().zip(a.iter()).for_each(|(d, s)| *d = *s);
+            for (i, d) in dst.iter_mut().enumerate() {
+                *d = a.get_owned([i]).unwrap_or(f64::NAN);
+            }
             return Ok(());
         }
     }
@@ -72,12 +74,14 @@ fn fill_matrix(
     obj: &Bound<'_, PyAny>,
     name: &str,
 ) -> PyResult<()> {
-    if let Ok(a) = obj.extract::<PyReadonlyArray2<'_, f64>>() {
-        let a = a.as_array();
-        if a.dim() == dst.shape() {
-            for ((i, j), v) in a.indexed_iter() {
-                if let Some(d) = dst.get_mut((i, j)) {
-                    *d = *v;
+    if let Ok(a) = obj.cast::<PyArray2<f64>>() {
+        let n = dst.nrows();
+        if a.shape() == [n, n] {
+            for j in 0..n {
+                for i in 0..n {
+                    if let Some(d) = dst.get_mut((i, j)) {
+                        *d = a.get_owned([i, j]).unwrap_or(f64::NAN);
+                    }
                 }
             }
             return Ok(());
