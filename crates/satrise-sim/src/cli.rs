@@ -432,6 +432,20 @@ pub fn summary(name: &str, r: &SimResult) -> String {
         "control energy sum |u|^2 dt", m.control_energy
     );
     let _ = writeln!(s, "{:<40} {:>14}", "bound violations", m.bound_violations);
+    let joints = |v: &[f64], scale: f64, unit: &str| {
+        let parts: Vec<String> = v.iter().map(|x| format!("{:.3}", scale * x)).collect();
+        format!("{} {unit}", parts.join(" / "))
+    };
+    let _ = writeln!(
+        s,
+        "torque smoothness per joint from t = {:.2} s: variation {}, RMS du/dt {}, \
+         power above {} Hz {}",
+        m.window_start,
+        joints(&m.torque_variation, 1.0, "N m/s"),
+        joints(&m.torque_rate_rms, 1.0, "N m/s"),
+        m.smoothness_cutoff,
+        joints(&m.torque_high_share, 100.0, "%")
+    );
     if let Some(mon) = &r.monitor {
         let _ = writeln!(
             s,
