@@ -317,12 +317,11 @@ impl RapierPlant {
     /// Parses URDF text (see [`RapierPlant::from_urdf_robot`]).
     ///
     /// # Errors
-    /// [`RapierPlantError::Model`] with [`RobotError::Xml`] for text urdf-rs cannot parse,
-    /// then everything [`RapierPlant::from_urdf_robot`] returns.
+    /// [`RapierPlantError::Model`] with the pre-scan's errors and [`RobotError::Xml`] (see
+    /// [`crate::robot::parse_urdf`]), then everything [`RapierPlant::from_urdf_robot`]
+    /// returns.
     pub fn from_urdf_str(xml: &str, options: &ModelOptions) -> Result<Self, RapierPlantError> {
-        let robot = urdf_rs::read_from_string(xml).map_err(|e| RobotError::Xml {
-            message: e.to_string(),
-        })?;
+        let robot = crate::robot::parse_urdf(xml, options)?;
         Self::from_urdf_robot(&robot, options)
     }
 

@@ -28,6 +28,30 @@
 //! *not* Pinocchio's `(cos, sin)` pair) and displacements (m) for prismatic ones, in the
 //! depth-first order of [`Model::joint_names`]. Out of scope: floating bases, multi-DoF
 //! joints, closed loops, mimic coupling, collision geometry.
+//!
+//! Joint order: by default children follow the file; with
+//! [`ModelOptions::joint_order`] = [`JointOrder::Pinocchio`] (scenario key
+//! `plant.joint_order = "pinocchio"`) they are sorted by joint name as urdfdom does, so
+//! [`Model::joint_names`] equals Pinocchio's `model.names[1:]` and vectors need no
+//! permutation (the two orders differ on 35 of the 66 example-robot-data robots). Either
+//! way, map a Pinocchio vector `x_pin` with `x[model.joint_index(name_k)] = x_pin[k]`.
+//!
+//! Loading (see [`Model::from_urdf_str`]): the text is pre-scanned before urdf-rs parses it
+//! ([`ModelOptions::max_urdf_bytes`], [`ModelOptions::max_urdf_depth`], one root element);
+//! revolute and prismatic joints need `<limit effort velocity>` as in urdfdom; reversed
+//! limits, negative effort, velocity, damping or friction, and lengths, masses or inertias
+//! beyond [`MAX_LENGTH`], [`MAX_MASS`], [`MAX_INERTIA`] are typed errors naming the joint or
+//! link. What Pinocchio loads loads here too (every fixed-base example-robot-data robot,
+//! tested): massless rotors, rounding-noise inertia tensors, unchecked inertias of links
+//! welded to the base; joints that move no mass are locked with a warning
+//! ([`Model::warnings`]); indefinite inertias of moving links need
+//! [`ModelOptions::accept_indefinite_inertia`].
+//!
+//! Floating and planar joints are refused ([`RobotError::UnsupportedJoint`]): the base is
+//! fixed. Workarounds: load the URDF as it is when its root link is the floating base (no
+//! `floating` joint written): that link is then welded to the world, as in Pinocchio without
+//! a root joint; for a `floating` or `planar` joint written in the file, lock it by making it
+//! `fixed` (its child is welded to its parent at the joint origin), or split the model there.
 
 mod aba;
 mod coriolis_matrix;

@@ -345,11 +345,13 @@ impl PlantSpec {
                 path,
                 actuated,
                 locked,
+                joint_order,
             } => {
                 let full = base.join(path);
                 let options = ModelOptions {
                     actuated: actuated.clone(),
                     locked: locked.iter().map(|(k, v)| (k.clone(), *v)).collect(),
+                    joint_order: (*joint_order).into(),
                     ..ModelOptions::default()
                 };
                 AnyPlant::Urdf(
@@ -550,11 +552,13 @@ impl Scenario {
                     path,
                     actuated,
                     locked,
+                    joint_order,
                 },
             ) => {
                 let options = ModelOptions {
                     actuated: actuated.clone(),
                     locked: locked.iter().map(|(k, v)| (k.clone(), *v)).collect(),
+                    joint_order: (*joint_order).into(),
                     ..ModelOptions::default()
                 };
                 Some(

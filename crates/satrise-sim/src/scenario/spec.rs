@@ -120,7 +120,31 @@ pub enum PlantSpec {
         /// Locked joints and their values.
         #[serde(default)]
         locked: BTreeMap<String, f64>,
+        /// Order of the joints (and of every logged vector): `"urdf"` (default, the file's
+        /// depth-first order) or `"pinocchio"` (Pinocchio's `model.names` order).
+        #[serde(default)]
+        joint_order: JointOrderSpec,
     },
+}
+
+/// `plant.joint_order` of a URDF plant (see [`crate::robot::JointOrder`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JointOrderSpec {
+    /// The file's depth-first order.
+    #[default]
+    Urdf,
+    /// Pinocchio's order (children sorted by joint name).
+    Pinocchio,
+}
+
+impl From<JointOrderSpec> for crate::robot::JointOrder {
+    fn from(o: JointOrderSpec) -> Self {
+        match o {
+            JointOrderSpec::Urdf => crate::robot::JointOrder::Urdf,
+            JointOrderSpec::Pinocchio => crate::robot::JointOrder::Pinocchio,
+        }
+    }
 }
 
 /// One link of an n-link arm.
