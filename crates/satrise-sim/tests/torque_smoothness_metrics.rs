@@ -2,7 +2,16 @@
 //! variation (4 A f per second) and RMS rate (A w / sqrt 2), the share of power above the
 //! cutoff for sums of sines on either side of it, a constant torque (all zero), and the
 //! metrics of real runs (SatRISE's sampled sgn chatter versus the smooth PD baseline).
-#![allow(clippy::unwrap_used, clippy::expect_used)]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing,
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    clippy::cast_precision_loss,
+    clippy::float_cmp,
+    clippy::manual_midpoint
+)]
 
 use std::f64::consts::{PI, SQRT_2};
 
