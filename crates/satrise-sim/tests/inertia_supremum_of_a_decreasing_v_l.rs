@@ -106,8 +106,7 @@ fn nelder_mead(f: &dyn Fn(&[f64; 5]) -> f64, x0: [f64; 5], iterations: usize) ->
 
 #[test]
 fn the_supremum_from_the_full_form_is_0_1564() {
-    // Starts: the light joint's gains (2, 0.01, 8, 15, 8.5), where V_L decreases up to
-    // m = 0.0164, and another.
+    // Starts: about the light joint's gains (2, 0.01, 8, 15, 8.5), and another.
     let starts = [
         [
             1.5f64.ln(),
