@@ -1,12 +1,13 @@
 //! `Controller`: the saturated RISE controller stepped from NumPy arrays.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::allocator::Allocator;
+use nalgebra::{Const, DefaultAllocator, Dim, Dyn, OMatrix, OVector};
 use numpy::{
     PyArray1, PyArray2, PyArrayDescrMethods, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use satrise_core::{DSatRise, Law, Mode, Sample};
+use satrise_core::{Error, GainError, Gains as CoreGains, Law, Mode, Sample, SatRise, Signals};
 
 use crate::convert;
 use crate::errors;
@@ -16,32 +17,156 @@ use crate::gains::Gains;
 #[pyclass(module = "satrise._satrise", name = "Controller")]
 #[derive(Debug, Clone)]
 pub struct Controller {
-    inner: DSatRise<f64>,
-    /// The inputs of `update_into`, copied here from the caller's arrays (no allocation).
-    scratch: Scratch,
+    inner: Inner,
+    /// The gains as given (runtime-sized, whatever the controller's storage).
+    gains: CoreGains<f64, Dyn>,
 }
 
-/// Preallocated inputs of one update.
+/// The controller and its input buffers at dimension `D`: `Const<N>` for n = 1..=7 (stack
+/// vectors, loops of known length, as the simulator and the C ABI run it), `Dyn` above.
 #[derive(Debug, Clone)]
-struct Scratch {
-    q: DVector<f64>,
-    qdot: DVector<f64>,
-    qd: DVector<f64>,
-    qd_dot: DVector<f64>,
-    m: DMatrix<f64>,
-    m_dot: DMatrix<f64>,
+struct Ctl<D: Dim>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    c: SatRise<f64, D>,
+    q: OVector<f64, D>,
+    qdot: OVector<f64, D>,
+    qd: OVector<f64, D>,
+    qd_dot: OVector<f64, D>,
+    m: OMatrix<f64, D, D>,
+    m_dot: OMatrix<f64, D, D>,
 }
 
-impl Scratch {
-    fn new(n: usize) -> Self {
-        Self {
-            q: DVector::zeros(n),
-            qdot: DVector::zeros(n),
-            qd: DVector::zeros(n),
-            qd_dot: DVector::zeros(n),
-            m: DMatrix::zeros(n, n),
-            m_dot: DMatrix::zeros(n, n),
+/// The update's inputs as slices to fill: four vectors, then `M` and `Mdot` column-major.
+struct Buffers<'a> {
+    vectors: [(&'a mut [f64], &'static str); 4],
+    matrices: [(&'a mut [f64], &'static str); 2],
+}
+
+impl<D: Dim> Ctl<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    fn new(gains: &CoreGains<f64, Dyn>, law: Law, d: D) -> Result<Self, GainError> {
+        let vector = |v: &OVector<f64, Dyn>| {
+            OVector::<f64, D>::from_iterator_generic(d, nalgebra::U1, v.iter().copied())
+        };
+        let g = CoreGains::new(
+            gains.alpha1(),
+            gains.alpha2(),
+            gains.alpha3(),
+            vector(gains.gamma1()),
+            gains.gamma2(),
+            gains.beta(),
+        )?;
+        let zero = OVector::<f64, D>::zeros_generic(d, nalgebra::U1);
+        let zeros = OMatrix::<f64, D, D>::zeros_generic(d, d);
+        Ok(Self {
+            c: SatRise::new(g, law),
+            q: zero.clone(),
+            qdot: zero.clone(),
+            qd: zero.clone(),
+            qd_dot: zero,
+            m: zeros.clone(),
+            m_dot: zeros,
+        })
+    }
+
+    fn buffers(&mut self) -> Buffers<'_> {
+        Buffers {
+            vectors: [
+                (self.q.as_mut_slice(), "q"),
+                (self.qdot.as_mut_slice(), "qdot"),
+                (self.qd.as_mut_slice(), "qd"),
+                (self.qd_dot.as_mut_slice(), "qd_dot"),
+            ],
+            matrices: [
+                (self.m.as_mut_slice(), "M"),
+                (self.m_dot.as_mut_slice(), "Mdot"),
+            ],
         }
+    }
+
+    /// One update on the buffers; the torque.
+    fn step(&mut self, dt: f64, check_m: bool) -> Result<&[f64], Error> {
+        let sample = Sample {
+            q: &self.q,
+            q_dot: &self.qdot,
+            qd: &self.qd,
+            qd_dot: &self.qd_dot,
+            m: &self.m,
+            m_dot: &self.m_dot,
+        };
+        let sig = if check_m {
+            self.c.update(&sample, dt)?
+        } else {
+            self.c.update_unchecked(&sample, dt)?
+        };
+        Ok(sig.u.as_slice())
+    }
+
+    fn signals(&self) -> [(&'static str, &[f64]); 12] {
+        let s: &Signals<f64, D> = self.c.signals();
+        [
+            ("e1", s.e1.as_slice()),
+            ("e1_dot", s.e1_dot.as_slice()),
+            ("e2", s.e2.as_slice()),
+            ("tanh_e1", s.tanh_e1.as_slice()),
+            ("tanh_e2", s.tanh_e2.as_slice()),
+            ("h_inertial", s.h_inertial.as_slice()),
+            ("h_damping", s.h_damping.as_slice()),
+            ("h_sign", s.h_sign.as_slice()),
+            ("h_direct", s.h_direct.as_slice()),
+            ("h", s.h.as_slice()),
+            ("s_dot", s.s_dot.as_slice()),
+            ("u", s.u.as_slice()),
+        ]
+    }
+}
+
+/// A controller of one of the sizes.
+#[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)]
+enum Inner {
+    N1(Ctl<Const<1>>),
+    N2(Ctl<Const<2>>),
+    N3(Ctl<Const<3>>),
+    N4(Ctl<Const<4>>),
+    N5(Ctl<Const<5>>),
+    N6(Ctl<Const<6>>),
+    N7(Ctl<Const<7>>),
+    Dyn(Ctl<Dyn>),
+}
+
+/// Runs `$body` with `$c` bound to the `Ctl` inside `$inner`.
+macro_rules! dispatch {
+    ($inner:expr, $c:ident => $body:expr) => {
+        match $inner {
+            Inner::N1($c) => $body,
+            Inner::N2($c) => $body,
+            Inner::N3($c) => $body,
+            Inner::N4($c) => $body,
+            Inner::N5($c) => $body,
+            Inner::N6($c) => $body,
+            Inner::N7($c) => $body,
+            Inner::Dyn($c) => $body,
+        }
+    };
+}
+
+impl Inner {
+    fn new(gains: &CoreGains<f64, Dyn>, law: Law) -> Result<Self, GainError> {
+        Ok(match gains.dof() {
+            1 => Self::N1(Ctl::new(gains, law, Const::<1>)?),
+            2 => Self::N2(Ctl::new(gains, law, Const::<2>)?),
+            3 => Self::N3(Ctl::new(gains, law, Const::<3>)?),
+            4 => Self::N4(Ctl::new(gains, law, Const::<4>)?),
+            5 => Self::N5(Ctl::new(gains, law, Const::<5>)?),
+            6 => Self::N6(Ctl::new(gains, law, Const::<6>)?),
+            7 => Self::N7(Ctl::new(gains, law, Const::<7>)?),
+            n => Self::Dyn(Ctl::new(gains, law, Dyn(n))?),
+        })
     }
 }
 
@@ -49,7 +174,7 @@ impl Scratch {
 /// allocating, through [`convert::vector`] (checks, conversion) for anything else.
 fn fill_vector(
     py: Python<'_>,
-    dst: &mut DVector<f64>,
+    dst: &mut [f64],
     obj: &Bound<'_, PyAny>,
     name: &str,
 ) -> PyResult<()> {
@@ -63,31 +188,47 @@ fn fill_vector(
             return Ok(());
         }
     }
-    *dst = convert::vector(py, obj, name, dst.len(), false)?;
+    let v = convert::vector(py, obj, name, dst.len(), false)?;
+    dst.iter_mut().zip(v.iter()).for_each(|(d, s)| *d = *s);
     Ok(())
 }
 
-/// [`fill_vector`] for an (n, n) matrix, in logical (row-major) order whatever the strides.
+/// [`fill_vector`] for an (n, n) matrix into `dst` column-major, reading the array in its
+/// logical (row-major) order whatever its strides.
 fn fill_matrix(
     py: Python<'_>,
-    dst: &mut DMatrix<f64>,
+    dst: &mut [f64],
+    n: usize,
     obj: &Bound<'_, PyAny>,
     name: &str,
 ) -> PyResult<()> {
     if let Ok(a) = obj.cast::<PyArray2<f64>>() {
-        let n = dst.nrows();
         if a.shape() == [n, n] {
-            for j in 0..n {
-                for i in 0..n {
-                    if let Some(d) = dst.get_mut((i, j)) {
-                        *d = a.get_owned([i, j]).unwrap_or(f64::NAN);
-                    }
-                }
+            for (k, d) in dst.iter_mut().enumerate() {
+                *d = a.get_owned([k % n, k / n]).unwrap_or(f64::NAN);
             }
             return Ok(());
         }
     }
-    *dst = convert::matrix(py, obj, name, dst.nrows(), false)?;
+    let m = convert::matrix(py, obj, name, n, false)?;
+    dst.iter_mut().zip(m.iter()).for_each(|(d, s)| *d = *s);
+    Ok(())
+}
+
+/// Fills the buffers of `ctl` from the six input arrays.
+fn fill<D: Dim>(py: Python<'_>, ctl: &mut Ctl<D>, inputs: [&Bound<'_, PyAny>; 6]) -> PyResult<()>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    let n = ctl.c.dof();
+    let b = ctl.buffers();
+    let [q, qdot, qd, qd_dot, m, m_dot] = inputs;
+    for ((dst, name), obj) in b.vectors.into_iter().zip([q, qdot, qd, qd_dot]) {
+        fill_vector(py, dst, obj, name)?;
+    }
+    for ((dst, name), obj) in b.matrices.into_iter().zip([m, m_dot]) {
+        fill_matrix(py, dst, n, obj, name)?;
+    }
     Ok(())
 }
 
@@ -153,9 +294,11 @@ impl Controller {
     #[new]
     #[pyo3(signature = (gains, law="derived"))]
     fn py_new(py: Python<'_>, gains: &Gains, law: &str) -> PyResult<Self> {
+        let inner =
+            Inner::new(&gains.inner, parse_law(py, law)?).map_err(|e| errors::gain(py, e))?;
         Ok(Self {
-            inner: DSatRise::new(gains.inner.clone(), parse_law(py, law)?),
-            scratch: Scratch::new(gains.inner.dof()),
+            inner,
+            gains: gains.inner.clone(),
         })
     }
 
@@ -181,30 +324,13 @@ impl Controller {
         check_m: bool,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let dt = convert::real(dt, "dt")?;
-        let n = self.inner.dof();
-        let q = convert::vector(py, q, "q", n, false)?;
-        let qdot = convert::vector(py, qdot, "qdot", n, false)?;
-        let qd = convert::vector(py, qd, "qd", n, false)?;
-        let qd_dot = convert::vector(py, qd_dot, "qd_dot", n, false)?;
-        let m = convert::matrix(py, M, "M", n, false)?;
-        let m_dot = convert::matrix(py, Mdot, "Mdot", n, false)?;
-        let sample = Sample {
-            q: &q,
-            q_dot: &qdot,
-            qd: &qd,
-            qd_dot: &qd_dot,
-            m: &m,
-            m_dot: &m_dot,
-        };
-        let out = if check_m {
-            self.inner.update(&sample, dt)
-        } else {
-            self.inner.update_unchecked(&sample, dt)
-        };
-        match out {
-            Ok(sig) => Ok(convert::to_array1(py, &sig.u)),
-            Err(e) => Err(errors::core(py, e)),
-        }
+        dispatch!(&mut self.inner, c => {
+            fill(py, c, [q, qdot, qd, qd_dot, M, Mdot])?;
+            match c.step(dt, check_m) {
+                Ok(u) => Ok(convert::slice_array(py, u)),
+                Err(e) => Err(errors::core(py, e)),
+            }
+        })
     }
 
     /// `update` writing the torque into `out` instead of returning a new array: for loops
@@ -230,8 +356,7 @@ impl Controller {
         dt: &Bound<'_, PyAny>,
         check_m: bool,
     ) -> PyResult<()> {
-        let n = self.inner.dof();
-        check_out(py, out, n)?;
+        check_out(py, out, self.gains.dof())?;
         let Ok(typed) = out.cast::<PyArray1<f64>>() else {
             return Err(errors::input(py, "out must have dtype float64"));
         };
@@ -241,43 +366,26 @@ impl Controller {
             .try_readwrite()
             .map_err(|e| errors::input(py, format!("out cannot be written: {e}")))?;
         let dt = convert::real(dt, "dt")?;
-        let sc = &mut self.scratch;
-        fill_vector(py, &mut sc.q, q, "q")?;
-        fill_vector(py, &mut sc.qdot, qdot, "qdot")?;
-        fill_vector(py, &mut sc.qd, qd, "qd")?;
-        fill_vector(py, &mut sc.qd_dot, qd_dot, "qd_dot")?;
-        fill_matrix(py, &mut sc.m, M, "M")?;
-        fill_matrix(py, &mut sc.m_dot, Mdot, "Mdot")?;
-        let sample = Sample {
-            q: &sc.q,
-            q_dot: &sc.qdot,
-            qd: &sc.qd,
-            qd_dot: &sc.qd_dot,
-            m: &sc.m,
-            m_dot: &sc.m_dot,
-        };
-        let result = if check_m {
-            self.inner.update(&sample, dt)
-        } else {
-            self.inner.update_unchecked(&sample, dt)
-        };
-        let u = &result.map_err(|e| errors::core(py, e))?.u;
         let slice = rw
             .as_slice_mut()
             .map_err(|e| errors::input(py, format!("out cannot be written: {e}")))?;
-        slice.iter_mut().zip(u.iter()).for_each(|(d, s)| *d = *s);
+        dispatch!(&mut self.inner, c => {
+            fill(py, c, [q, qdot, qd, qd_dot, M, Mdot])?;
+            let u = c.step(dt, check_m).map_err(|e| errors::core(py, e))?;
+            slice.iter_mut().zip(u).for_each(|(d, s)| *d = *s);
+        });
         Ok(())
     }
 
     /// Back to mode "idle" with `v = ef = 0`, clearing any fault.
     fn reset(&mut self) {
-        self.inner.reset();
+        dispatch!(&mut self.inner, c => c.c.reset());
     }
 
     /// "idle", "running" or "faulted".
     #[getter]
     fn mode(&self) -> &'static str {
-        match self.inner.mode() {
+        match dispatch!(&self.inner, c => c.c.mode()) {
             Mode::Idle => "idle",
             Mode::Running => "running",
             Mode::Faulted => "faulted",
@@ -287,82 +395,70 @@ impl Controller {
     /// The message of the error that faulted the controller, or None.
     #[getter]
     fn fault(&self) -> Option<String> {
-        self.inner.fault().map(errors::core_message)
+        dispatch!(&self.inner, c => c.c.fault()).map(errors::core_message)
     }
 
     /// The torque to apply now (zero when idle or faulted).
     #[getter]
     fn torque<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        convert::to_array1(py, self.inner.torque())
+        dispatch!(&self.inner, c => convert::slice_array(py, c.c.torque().as_slice()))
     }
 
     /// The signals of the last successful update, each of shape (n,): e1, e1_dot, e2,
     /// tanh_e1, tanh_e2, h_inertial, h_damping, h_sign, h_direct, h, s_dot, u.
     #[getter]
     fn signals<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let s = self.inner.signals();
         let d = PyDict::new(py);
-        for (name, v) in [
-            ("e1", &s.e1),
-            ("e1_dot", &s.e1_dot),
-            ("e2", &s.e2),
-            ("tanh_e1", &s.tanh_e1),
-            ("tanh_e2", &s.tanh_e2),
-            ("h_inertial", &s.h_inertial),
-            ("h_damping", &s.h_damping),
-            ("h_sign", &s.h_sign),
-            ("h_direct", &s.h_direct),
-            ("h", &s.h),
-            ("s_dot", &s.s_dot),
-            ("u", &s.u),
-        ] {
-            d.set_item(name, convert::to_array1(py, v))?;
-        }
+        dispatch!(&self.inner, c => {
+            for (name, v) in c.signals() {
+                d.set_item(name, convert::slice_array(py, v))?;
+            }
+        });
         Ok(d)
     }
 
     /// The state `w = Tanh(v)`, shape (n,).
     #[getter]
     fn w<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        convert::to_array1(py, &self.inner.state().w)
+        dispatch!(&self.inner, c => convert::slice_array(py, c.c.state().w.as_slice()))
     }
 
     /// The state `s = Tanh(ef)`, shape (n,).
     #[getter]
     fn s<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        convert::to_array1(py, &self.inner.state().s)
+        dispatch!(&self.inner, c => convert::slice_array(py, c.c.state().s.as_slice()))
     }
 
     /// `v = atanh(w)`, shape (n,).
     #[getter]
     fn v<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        convert::to_array1(py, &self.inner.v())
+        dispatch!(&self.inner, c => convert::slice_array(py, c.c.v().as_slice()))
     }
 
     /// `ef = atanh(s)`, shape (n,).
     #[getter]
     fn ef<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        convert::to_array1(py, &self.inner.ef())
+        dispatch!(&self.inner, c => convert::slice_array(py, c.c.ef().as_slice()))
     }
 
     /// The gains.
     #[getter]
     fn gains(&self) -> Gains {
         Gains {
-            inner: self.inner.gains().clone(),
+            inner: self.gains.clone(),
         }
     }
 
     /// "derived" or "as_printed".
     #[getter]
     fn law(&self) -> &'static str {
-        law_name(self.inner.law())
+        law_name(dispatch!(&self.inner, c => c.c.law()))
     }
 
     /// Number of joints.
     #[getter]
     fn dof(&self) -> usize {
-        self.inner.dof()
+        self.gains.dof()
     }
 
     fn __repr__(&self) -> String {

@@ -12,7 +12,7 @@ import satrise
 
 
 def make(n: int = 2) -> satrise.Controller:
-    gamma1 = [30.0, 8.0] if n == 2 else list(np.linspace(40.0, 5.0, n))
+    gamma1 = [30.0, 8.0] if n == 2 else list(np.linspace(40.0, 5.0, n))  # n = 8: the runtime-sized path
     return satrise.Controller(satrise.Gains(4.0, 1.0, 20.0, gamma1, 20.0, 2.0))
 
 
@@ -24,7 +24,7 @@ def inputs(n: int, k: int) -> tuple[Any, ...]:
     return rng.normal(size=n), rng.normal(size=n), rng.normal(size=n), rng.normal(size=n), m, md + md.T
 
 
-@pytest.mark.parametrize("n", [2, 7])
+@pytest.mark.parametrize("n", [1, 2, 7, 8])
 @pytest.mark.parametrize("check_m", [True, False])
 def test_update_into_equals_update_bit_for_bit(n: int, check_m: bool) -> None:
     a, b = make(n), make(n)
@@ -101,3 +101,18 @@ def test_bad_inputs_raise_as_update_does_and_leave_out_unchanged() -> None:
     c.reset()
     c.update_into(out, q, qd, qdd, qdot, m, md, 1e-3)
     assert c.mode == "running" and np.all(np.abs(out) <= c.gains.gamma1)
+
+
+def test_fixed_size_and_runtime_sized_controllers_agree() -> None:
+    """n <= 7 runs on fixed-size storage, n = 8 on runtime-sized: a joint-diagonal 8-DoF
+    problem whose first 7 joints are the 7-DoF one gives the same torques on them."""
+    a7, a8 = make(7), satrise.Controller(satrise.Gains(4.0, 1.0, 20.0, [*np.linspace(40.0, 5.0, 7), 3.0], 20.0, 2.0))
+    out7, out8 = np.zeros(7), np.zeros(8)
+    for k in range(50):
+        q, qd, qdd, qdot, m, md = inputs(7, k)
+        m8, md8 = np.eye(8), np.zeros((8, 8))
+        m8[:7, :7], md8[:7, :7] = m, md
+        pad = lambda v: np.append(v, 0.0)  # noqa: E731
+        a7.update_into(out7, q, qd, qdd, qdot, m, md, 1e-3)
+        a8.update_into(out8, pad(q), pad(qd), pad(qdd), pad(qdot), m8, md8, 1e-3)
+        np.testing.assert_allclose(out8[:7], out7, rtol=1e-12, atol=1e-12)
