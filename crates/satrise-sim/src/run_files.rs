@@ -45,11 +45,15 @@ fn metrics(m: &Metrics) -> Value {
         "control_energy": m.control_energy,
         "bound_violations": m.bound_violations,
         "samples": m.samples,
+        "smoothness_cutoff": m.smoothness_cutoff,
         "rms_e1_joint": m.rms_e1_joint,
         "max_e1_joint": m.max_e1_joint,
         "max_u": m.max_u,
         "max_u_commanded": m.max_u_commanded,
         "limit": m.limit,
+        "torque_variation": m.torque_variation,
+        "torque_rate_rms": m.torque_rate_rms,
+        "torque_high_share": m.torque_high_share,
     })
 }
 

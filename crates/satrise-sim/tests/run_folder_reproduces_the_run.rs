@@ -61,6 +61,7 @@ fn rerunning_the_written_scenario_gives_identical_metrics() {
     assert_eq!(m["samples"], 1001);
     assert_eq!(m["limit"], serde_json::json!([30.0, 8.0]));
     assert!(m["rms_e1"].as_f64().unwrap() > 0.0);
+    assert_eq!(m["torque_variation"].as_array().unwrap().len(), 2);
     let mon = &first["monitor"];
     assert_eq!(mon["conditions"]["checks"].as_array().unwrap().len(), 5);
     assert!(mon["p_nonnegative"].is_boolean());
