@@ -135,8 +135,8 @@ fn to_toml_at(
     ))
 }
 
-/// Sets (or, for `None`, removes) the dotted `key` in `value`, creating tables on the way.
-/// `simulation.q0` and `simulation__q0` are the same key.
+/// Sets (or, for `None`, removes) the dotted `key` in `value`
+/// ([`satrise_sim::scenario::set_dotted`], shared with `satrise tune`).
 ///
 /// # Errors
 /// `ScenarioError` when a part of the path is not a table.
@@ -146,47 +146,7 @@ pub fn set_dotted(
     key: &str,
     new: Option<Value>,
 ) -> PyResult<()> {
-    let key = key.replace("__", ".");
-    let parts: Vec<&str> = key.split('.').collect();
-    if parts.iter().any(|p| p.is_empty()) {
-        return Err(scenario_err(
-            py,
-            format!("override key {key:?} is empty or has an empty part"),
-        ));
-    }
-    let mut cur = value;
-    let Some((last, path)) = parts.split_last() else {
-        return Err(scenario_err(py, "empty override key"));
-    };
-    for (i, part) in path.iter().enumerate() {
-        let Value::Table(t) = cur else {
-            return Err(scenario_err(
-                py,
-                format!(
-                    "cannot override {key}: {} is not a table",
-                    parts.get(..i).unwrap_or(&[]).join(".")
-                ),
-            ));
-        };
-        cur = t
-            .entry((*part).to_string())
-            .or_insert_with(|| Value::Table(Table::new()));
-    }
-    let Value::Table(t) = cur else {
-        return Err(scenario_err(
-            py,
-            format!("cannot override {key}: {} is not a table", path.join(".")),
-        ));
-    };
-    match new {
-        Some(v) => {
-            t.insert((*last).to_string(), v);
-        }
-        None => {
-            t.remove(*last);
-        }
-    }
-    Ok(())
+    satrise_sim::scenario::set_dotted(value, key, new).map_err(|e| scenario_err(py, e))
 }
 
 fn parse_text(py: Python<'_>, text: &str, what: &str) -> PyResult<Value> {

@@ -58,6 +58,33 @@ pub enum Command {
     },
     /// Check the paper's conditions (23)-(26) for given gains, or design gains.
     Gains(GainsArgs),
+    /// Tune gains on a scenario by CMA-ES with a fixed budget of simulations, minimising
+    /// RMS e1 + weight * mean_i(torque variation_i / limit_i); print the best values and
+    /// write the tuned scenario.
+    Tune(TuneArgs),
+}
+
+/// Arguments of `satrise tune`.
+#[derive(Debug, Args)]
+pub struct TuneArgs {
+    /// A scenario TOML file (default: the embedded default scenario).
+    pub scenario: Option<PathBuf>,
+    /// A parameter to tune, `key=lower:upper` with a dotted scenario key (repeatable), e.g.
+    /// `controller.beta=1:60`; searched in log space from the scenario's value.
+    #[arg(long = "param", required = true)]
+    pub params: Vec<String>,
+    /// Simulations allowed, the scenario's own values included.
+    #[arg(long, default_value_t = 60)]
+    pub budget: usize,
+    /// Weight of the torque smoothness term (rad s).
+    #[arg(long, default_value_t = 1e-6)]
+    pub weight: f64,
+    /// The optimiser's seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output directory (the tuned scenario goes to `tuned.toml`).
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
 }
 
 /// How `satrise run` writes the log and the monitor's series.
@@ -184,6 +211,7 @@ pub fn main_with_cancel<I: IntoIterator<Item = String>>(
             compare_cmd(scenario.as_deref(), &dir, out, cancel)
         }
         Command::Gains(a) => gains(&a, out),
+        Command::Tune(a) => tune_cmd(&a, out),
     };
     match result {
         Ok(()) => 0,
@@ -268,6 +296,58 @@ fn create_file(path: &Path) -> Result<std::io::BufWriter<std::fs::File>, String>
     std::fs::File::create(path)
         .map(|f| std::io::BufWriter::with_capacity(1 << 16, f))
         .map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// `satrise tune` ([`crate::tune`]).
+fn tune_cmd(a: &TuneArgs, out: &mut dyn Write) -> Result<(), String> {
+    let params = a
+        .params
+        .iter()
+        .map(|p| crate::tune::TuneParam::parse(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let (text, base, name) = match &a.scenario {
+        Some(p) => (
+            std::fs::read_to_string(p)
+                .map_err(|e| format!("cannot read scenario {}: {e}", p.display()))?,
+            p.parent().map(Path::to_path_buf).unwrap_or_default(),
+            p.display().to_string(),
+        ),
+        None => (
+            crate::scenario::DEFAULT_SCENARIO.to_string(),
+            PathBuf::from("."),
+            "default (embedded)".to_string(),
+        ),
+    };
+    let value = toml::Value::Table(
+        text.parse::<toml::Table>()
+            .map_err(|e| format!("invalid scenario {name}: {e}"))?,
+    );
+    std::fs::create_dir_all(&a.out)
+        .map_err(|e| format!("cannot create {}: {e}", a.out.display()))?;
+    let tuned_path = a.out.join("tuned.toml");
+    let mut file = create_file(&tuned_path)?;
+    let spec = crate::tune::TuneSpec {
+        params,
+        budget: a.budget,
+        weight: a.weight,
+        seed: a.seed,
+    };
+    let r = crate::tune::tune(&value, &spec, &base).map_err(|e| e.to_string())?;
+    let _ = writeln!(
+        out,
+        "scenario: {name}\ncost = rms_e1 + {} * mean(torque variation / limit)\n\
+         initial cost {:.6e}, tuned {:.6e} after {} simulations (seed {})",
+        a.weight, r.initial_cost, r.cost, r.evaluations, a.seed
+    );
+    for (key, x) in &r.best {
+        let _ = writeln!(out, "{key} = {x}");
+    }
+    let toml_text = toml::to_string(&r.scenario).map_err(|e| e.to_string())?;
+    file.write_all(toml_text.as_bytes())
+        .and_then(|()| file.flush())
+        .map_err(|e| format!("cannot write {}: {e}", tuned_path.display()))?;
+    let _ = writeln!(out, "wrote {}", tuned_path.display());
+    Ok(())
 }
 
 /// `satrise run`: the log and the monitor's series are streamed to CSV while the run goes

@@ -53,3 +53,4 @@ pub mod sink;
 pub mod smoothness;
 pub mod sublevel;
 pub mod trajectory;
+pub mod tune;

@@ -6,10 +6,12 @@
 //! sensor, options, every check naming its key) is in `build`.
 
 mod build;
+mod overrides;
 mod spec;
 mod validate;
 
 pub use build::Built;
+pub use overrides::set_dotted;
 pub use spec::*;
 
 use crate::measurement::SensorError;
