@@ -121,14 +121,39 @@ impl Comparison {
 }
 
 /// Runs the scenario's controller and every `[[baselines]]` entry on the same plant,
-/// trajectory, disturbance and limits (what `satrise compare` does), from a scenario as
-/// `simulate` takes it, with dotted-key overrides. The runs release the GIL and stop on
-/// Ctrl-C; `progress` as in `simulate`, in runs.
+/// trajectory, disturbance and limits (what `satrise compare` does); the runs release the
+/// GIL and stop on Ctrl-C.
 ///
-/// # Errors
-/// `ScenarioError` (or `UrdfError`) for a scenario that cannot be built and
-/// `SimulationError` for a run that fails, `KeyboardInterrupt`.
+/// Parameters
+/// ----------
+/// scenario : dict, str, os.PathLike or None
+///     As `simulate` takes it (None: the default scenario).
+/// progress : None, True, callable or tqdm bar, optional
+///     As in `simulate`, in runs.
+/// **overrides
+///     Dotted-key overrides, as in `simulate`.
+///
+/// Returns
+/// -------
+/// Comparison
+///     Each controller's `SimResult` by name, and the metrics `table()`.
+///
+/// Raises
+/// ------
+/// ScenarioError
+///     A scenario that cannot be built (`UrdfError` for a URDF).
+/// SimulationError
+///     A run that fails.
+/// KeyboardInterrupt
+///     On Ctrl-C.
+///
+/// Examples
+/// --------
+/// >>> cmp = satrise.compare(**{"simulation.duration": 0.5})
+/// >>> cmp.names[0], len(cmp)
+/// ('satrise', 6)
 #[pyfunction]
+#[allow(clippy::missing_errors_doc)] // numpydoc: the Raises section
 #[pyo3(name = "compare", signature = (scenario=None, *, progress=None, **overrides))]
 pub fn compare_controllers(
     py: Python<'_>,

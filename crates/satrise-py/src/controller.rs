@@ -302,13 +302,42 @@ impl Controller {
         })
     }
 
-    /// One sampled update; returns the torque `u` (shape (n,)), `|u_i| <= gamma1_i` always.
+    /// One sampled update; the torque `u`, with `|u_i| <= gamma1_i` always.
     ///
-    /// `q, qdot, qd, qd_dot` have shape (n,), `M, Mdot` shape (n, n), `dt > 0` (s).
-    /// Raises `ShapeError` (before touching the state) for a wrong shape; `InputError` for
-    /// NaN/inf, `dt <= 0` or an `M` that is not symmetric positive definite (the controller
-    /// then latches "faulted" and outputs zero torque until `reset()`); `FaultedError` while
-    /// faulted. With `check_m=False` the SPD test of `M` is skipped.
+    /// Parameters
+    /// ----------
+    /// q, qdot, qd, qd_dot : array_like, shape (n,)
+    ///     Measured and desired positions (rad) and velocities (rad/s).
+    /// M, Mdot : array_like, shape (n, n)
+    ///     The inertia matrix M(q) (symmetric positive definite) and its time derivative.
+    /// dt : float
+    ///     The sample period (s), > 0.
+    /// check_m : bool, default True
+    ///     False skips the symmetric-positive-definite test of `M`.
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray, shape (n,)
+    ///     The torque (N m), a new array (see `update_into` for the allocation-free call).
+    ///
+    /// Raises
+    /// ------
+    /// ShapeError
+    ///     A wrong shape, before the state changes.
+    /// InputError
+    ///     NaN/inf, `dt <= 0` or an `M` that is not SPD: the controller then latches
+    ///     "faulted" and outputs zero torque until `reset()`.
+    /// FaultedError
+    ///     While faulted.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> c = satrise.Controller(satrise.Gains(6.0, 1.0, 40.0, [30.0, 8.0], 40.0, 26.0))
+    /// >>> z = np.zeros(2)
+    /// >>> u = c.update(np.array([0.5, -0.5]), z, z, z, np.eye(2), np.zeros((2, 2)), 1e-3)
+    /// >>> bool(np.all(np.abs(u) <= [30.0, 8.0]))
+    /// True
     #[pyo3(signature = (q, qdot, qd, qd_dot, M, Mdot, dt, *, check_m=true))]
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn update<'py>(
@@ -333,14 +362,42 @@ impl Controller {
         })
     }
 
-    /// `update` writing the torque into `out` instead of returning a new array: for loops
-    /// where a call must cost as little as possible (no allocation for float64 inputs).
+    /// `update` writing the torque into `out` instead of returning a new array, for loops
+    /// where a call must cost as little as possible (nothing is allocated for float64
+    /// array inputs).
     ///
-    /// `out` must be a writeable, C-contiguous float64 array of shape (n,): `TypeError` if it
-    /// is not an ndarray, `InputError` for another dtype, a strided view or a read-only
-    /// array, `ShapeError` for another shape, all naming `out` and raised before the state
-    /// changes. The other arguments and errors are those of `update`; on any error `out` is
-    /// left unchanged. Returns None.
+    /// Parameters
+    /// ----------
+    /// out : numpy.ndarray, float64, shape (n,)
+    ///     Receives the torque (N m); writeable and C-contiguous. Left unchanged on any
+    ///     error.
+    /// q, qdot, qd, qd_dot, M, Mdot, dt, check_m
+    ///     As in `update`.
+    ///
+    /// Returns
+    /// -------
+    /// None
+    ///
+    /// Raises
+    /// ------
+    /// TypeError
+    ///     `out` is not a numpy.ndarray.
+    /// InputError
+    ///     `out` of another dtype, strided or read-only (before the state changes), or an
+    ///     input error as in `update`.
+    /// ShapeError
+    ///     `out` or an input of the wrong shape (before the state changes).
+    /// FaultedError
+    ///     While faulted.
+    ///
+    /// Examples
+    /// --------
+    /// >>> import numpy as np
+    /// >>> c = satrise.Controller(satrise.Gains(6.0, 1.0, 40.0, [30.0, 8.0], 40.0, 26.0))
+    /// >>> out, z = np.zeros(2), np.zeros(2)
+    /// >>> c.update_into(out, np.array([0.5, -0.5]), z, z, z, np.eye(2), np.zeros((2, 2)), 1e-3)
+    /// >>> bool(np.all(out == c.torque))
+    /// True
     #[pyo3(signature = (out, q, qdot, qd, qd_dot, M, Mdot, dt, *, check_m=true))]
     #[allow(non_snake_case, clippy::too_many_arguments)]
     fn update_into(

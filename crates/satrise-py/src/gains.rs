@@ -381,13 +381,39 @@ fn bounds(
     Ok(b)
 }
 
-/// Evaluates the sufficient conditions (23)-(26) for `gains`, the plant and trajectory
-/// bounds `m_lower` (2), `zeta_nd1`, `zeta_nd2` (22), the free constant `zeta` (24) and the
-/// split `gamma_a_fraction` of (23).
+/// Evaluates the paper's sufficient conditions (23)-(26) for given gains and bounds.
 ///
-/// # Errors
-/// `GainError` for a NaN, infinite or out-of-range value.
+/// Parameters
+/// ----------
+/// gains : Gains
+/// m_lower : float
+///     Lower bound of the eigenvalues of M(q), eq. (2).
+/// zeta_nd1, zeta_nd2 : float
+///     Bounds on the norms of Nd and Nd', eq. (22).
+/// zeta : float
+///     The free constant of (24).
+/// gamma_a_fraction : float, default 0.5
+///     The split of (23).
+///
+/// Returns
+/// -------
+/// ConditionReport
+///     Each check with its two sides, lambda, gamma_a, gamma_b and the Hurwitz test.
+///
+/// Raises
+/// ------
+/// GainError
+///     A NaN, infinite or out-of-range value.
+///
+/// Examples
+/// --------
+/// >>> g = satrise.Gains(6.0, 1.0, 40.0, [30.0, 8.0], 40.0, 26.0)
+/// >>> r = satrise.check_conditions(g, m_lower=0.1, zeta_nd1=5.0, zeta_nd2=10.0, zeta=0.3)
+/// >>> len(r.checks)
+/// 5
 #[pyfunction]
+#[allow(clippy::missing_errors_doc)]
+// numpydoc: the Raises section
 // Numbers arrive untyped so that a wrong type names its argument; the text signature
 // keeps the defaults Python shows.
 #[pyo3(
@@ -411,14 +437,34 @@ pub fn check_conditions(
         .map_err(|e| errors::gain(py, e))
 }
 
-/// The largest `V_L' / V_L` (1/s) over directions at the origin for `gains` on one joint of
-/// constant `inertia` (kg m^2) without Coriolis, gravity or friction; the worst joint's
-/// `gamma1`. Positive: the paper's `V_L` (31) increases at states arbitrarily close to the
-/// origin whatever `beta`, trajectory or disturbance, so (25)-(26) do not make it decrease.
+/// The largest `V_L' / V_L` (1/s) over directions at the origin, on one joint of constant
+/// inertia without Coriolis, gravity or friction (the worst joint's `gamma1`).
 ///
-/// # Errors
-/// `InputError` unless `inertia` is finite and `> 0`.
+/// Positive: the paper's `V_L` (31) increases at states arbitrarily close to the origin
+/// whatever `beta`, trajectory or disturbance, so (25)-(26) do not make it decrease.
+///
+/// Parameters
+/// ----------
+/// gains : Gains
+/// inertia : float
+///     The joint's inertia (kg m^2), finite and > 0.
+///
+/// Returns
+/// -------
+/// float
+///     The rate, 1/s.
+///
+/// Raises
+/// ------
+/// InputError
+///     `inertia` not finite and > 0, or a rate that overflows.
+///
+/// Examples
+/// --------
+/// >>> g = satrise.Gains(6.0, 1.0, 40.0, 30.0, 40.0, 26.0, dof=1)
+/// >>> rate = satrise.lyapunov_origin_rate(g, 0.2)
 #[pyfunction]
+#[allow(clippy::missing_errors_doc)] // numpydoc: the Raises section
 pub fn lyapunov_origin_rate(
     py: Python<'_>,
     gains: &Gains,
@@ -481,15 +527,44 @@ impl Design {
     }
 }
 
-/// Designs gains for the torque limits `gamma1` (one per joint) that satisfy (25)-(26) with
-/// the safety `margin` and make every joint's linearisation Hurwitz; any gain given is kept
-/// and checked.
+/// Designs gains that satisfy (25)-(26) with a safety margin and make every joint's
+/// linearisation Hurwitz; any gain given is kept and checked.
 ///
-/// # Errors
-/// `GainError` for bad inputs, when no gains satisfy the conditions with the fixed values,
-/// or when no gains make a joint's linearisation Hurwitz (the message names the joint and
-/// why); `ShapeError` for a bad `gamma1` shape.
+/// Parameters
+/// ----------
+/// gamma1 : float or sequence of float
+///     The torque limits (N m), one per joint.
+/// m_lower, zeta_nd1, zeta_nd2 : float
+///     The bounds of (2) and (22), as in `check_conditions`.
+/// zeta : float, optional
+///     The constant of (24) (default: chosen by the designer).
+/// margin : float, default 1.5
+///     Safety factor (> 1) on the conditions.
+/// gamma_a_fraction : float, default 0.5
+///     The split of (23).
+/// alpha1, alpha2, alpha3, gamma2, beta : float, optional
+///     Gains to keep fixed.
+///
+/// Returns
+/// -------
+/// Design
+///     The gains, the zeta used and the report.
+///
+/// Raises
+/// ------
+/// GainError
+///     Bad inputs, no gains satisfying the conditions with the fixed values, or none making
+///     a joint's linearisation Hurwitz (the message names the joint and why).
+/// ShapeError
+///     A bad `gamma1` shape.
+///
+/// Examples
+/// --------
+/// >>> d = satrise.design_gains([30.0, 8.0], m_lower=0.1, zeta_nd1=5.0, zeta_nd2=10.0)
+/// >>> d.report.all_hold
+/// True
 #[pyfunction]
+#[allow(clippy::missing_errors_doc)] // numpydoc: the Raises section
 #[pyo3(
     signature = (
         gamma1, *, m_lower, zeta_nd1, zeta_nd2, zeta=None, margin=None, gamma_a_fraction=None,

@@ -299,17 +299,42 @@ fn samples_of(built: &Built) -> u64 {
         .map_or(0, |p| p.samples as u64)
 }
 
-/// Runs a scenario (a dict with the TOML file's structure, a path to a TOML file, or None
-/// for the default scenario) with dotted-key overrides, e.g.
-/// `simulate(None, **{"controller.beta": 3.0})` or `simulate(controller__beta=3.0)`; an
-/// override of None removes the key. The run releases the GIL and stops on Ctrl-C
-/// (`KeyboardInterrupt`). `progress`: None, True (a line on stderr), a callable
-/// `progress(done, total)` or a tqdm bar (`update(n)`), in samples.
+/// Runs a scenario with dotted-key overrides; the run releases the GIL.
 ///
-/// # Errors
-/// `ScenarioError` (or `UrdfError`) for a scenario that cannot be built or is over budget,
-/// `SimulationError` (with `.t` and `.signal`) for a run that fails, `KeyboardInterrupt`.
+/// `satrise.simulate` wraps this function and adds `gains=`.
+///
+/// Parameters
+/// ----------
+/// scenario : dict, str, os.PathLike or None
+///     A dict with the TOML file's structure, a path to a TOML file, or None for the
+///     default scenario.
+/// progress : None, True, callable or tqdm bar, optional
+///     True for a line on stderr, a callable `progress(done, total)` or a tqdm bar
+///     (`update(n)`), in samples.
+/// **overrides
+///     Dotted keys, `**{"controller.beta": 3.0}` or `controller__beta=3.0`; an override
+///     of None removes the key.
+///
+/// Returns
+/// -------
+/// SimResult
+///
+/// Raises
+/// ------
+/// ScenarioError
+///     A scenario that cannot be built or is over budget (`UrdfError` for a URDF).
+/// SimulationError
+///     A run that fails (with `.t` and `.signal`).
+/// KeyboardInterrupt
+///     On Ctrl-C, within a fraction of a second.
+///
+/// Examples
+/// --------
+/// >>> r = satrise._satrise.simulate(None, **{"simulation.duration": 0.5})
+/// >>> r.u.shape
+/// (501, 2)
 #[pyfunction]
+#[allow(clippy::missing_errors_doc)] // numpydoc: the Raises section
 #[pyo3(signature = (scenario=None, *, progress=None, **overrides))]
 pub fn simulate(
     py: Python<'_>,

@@ -234,6 +234,50 @@ def sweep(
     ``progress(done, total)`` or a tqdm bar (``update(n)``; its ``total`` is set when None),
     per run locally, per chunk with a client. Ctrl-C stops a local sweep within a fraction
     of a second with ``KeyboardInterrupt``.
+
+    Parameters
+    ----------
+    scenarios : sequence of (dict, str, os.PathLike or None), optional
+        The runs, one scenario each; or None with ``base`` and ``grid``.
+    base : dict, str, os.PathLike or None
+        The scenario the ``grid`` varies (None: the default scenario).
+    grid : mapping of str to sequence, optional
+        Dotted keys to lists of values; every combination runs, the last key fastest.
+    progress : None, True, callable or tqdm bar, optional
+        Per run locally, per chunk with a client.
+    client : dask.distributed.Client, optional
+        Runs the chunks on a Dask cluster (extra ``satrise[dask]``).
+    chunk_size : int, optional
+        Consecutive runs per Dask task (only with ``client``).
+    return_logs : bool, default False
+        Also return each run's log.
+    as_frame : bool, optional
+        True: a pandas DataFrame (extra ``satrise[pandas]``); False: a dict of NumPy
+        columns; None: a dict locally, a frame with a client.
+    retries : int, default 3
+        Resubmissions of a failed chunk (only with ``client``).
+
+    Returns
+    -------
+    dict of numpy.ndarray or pandas.DataFrame
+        The table, or ``(table, logs)`` with ``return_logs=True``.
+
+    Raises
+    ------
+    ScenarioError
+        Locally, a scenario that cannot be built (naming the run), before anything runs.
+    InputError
+        ``chunk_size`` without a client.
+    ImportError
+        A frame asked for without pandas (naming the extra), before anything runs.
+    KeyboardInterrupt
+        On Ctrl-C (local sweeps).
+
+    Examples
+    --------
+    >>> table = satrise.sweep(grid={"simulation.duration": [0.5], "controller.beta": [1.0, 2.0]})
+    >>> table["controller.beta"].tolist(), table["rms_e1"].shape
+    ([1.0, 2.0], (2,))
     """
     from satrise import _display, distributed
 
