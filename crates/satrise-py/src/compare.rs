@@ -150,8 +150,8 @@ impl Comparison {
 /// Examples
 /// --------
 /// >>> cmp = satrise.compare(**{"simulation.duration": 0.5})
-/// >>> cmp.names[0], len(cmp)
-/// ('satrise', 6)
+/// >>> "satrise" in cmp, len(cmp)
+/// (True, 6)
 #[pyfunction]
 #[allow(clippy::missing_errors_doc)] // numpydoc: the Raises section
 #[pyo3(name = "compare", signature = (scenario=None, *, progress=None, **overrides))]
