@@ -68,8 +68,18 @@ _SCALARS = [
     "control_energy",
     "bound_violations",
     "samples",
+    "smoothness_cutoff",
 ]
-_PER_JOINT = ["rms_e1_joint", "max_e1_joint", "max_u", "max_u_commanded", "limit"]
+_PER_JOINT = [
+    "rms_e1_joint",
+    "max_e1_joint",
+    "max_u",
+    "max_u_commanded",
+    "limit",
+    "torque_variation",
+    "torque_rate_rms",
+    "torque_high_share",
+]
 _MONITOR_FLOATS = ["p_min", "v_increases", "origin_rate"]
 _MONITOR_FLAGS = ["p_nonnegative", "v_non_increasing", "consistent"]
 _RUN_ERROR = re.compile(r"^run (\d+): (.*)$", re.DOTALL)
