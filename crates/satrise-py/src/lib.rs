@@ -20,6 +20,7 @@ pub mod interrupt;
 pub mod plants;
 pub mod scenario;
 pub mod simulate;
+pub mod tune;
 
 use pyo3::prelude::*;
 
@@ -45,6 +46,7 @@ fn _satrise(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::cli_main, m)?)?;
+    m.add_function(wrap_pyfunction!(tune::tune, m)?)?;
     m.add_class::<compare::Comparison>()?;
     m.add_function(wrap_pyfunction!(compare::compare_controllers, m)?)?;
     Ok(())

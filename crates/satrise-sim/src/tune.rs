@@ -13,7 +13,7 @@
 //! reproducible run for run.
 
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use cmaes::{CMAESOptions, DVector};
 use toml::Value;
@@ -136,14 +136,9 @@ fn get_dotted(value: &Value, key: &str) -> Option<f64> {
         .or_else(|| cur.as_integer().map(|i| i as f64))
 }
 
-/// Tunes `spec.params` of the scenario `value` (its files resolved against `base`).
-///
-/// # Errors
-/// [`ScenarioError::Invalid`] naming the key for an empty parameter list, a budget below 3,
-/// a negative or non-finite weight, a key without a numeric value in the scenario (it is the
-/// starting point, clamped into the bounds), or a scenario that does not run with its own
-/// values.
-pub fn tune(value: &Value, spec: &TuneSpec, base: &Path) -> Result<TuneResult, ScenarioError> {
+/// The checked spec's starting point: each parameter's scenario value, clamped into its
+/// bounds, in log space.
+fn starting_point(value: &Value, spec: &TuneSpec) -> Result<Vec<f64>, ScenarioError> {
     let invalid = |key: &str, message: String| ScenarioError::Invalid {
         key: key.to_string(),
         message,
@@ -173,6 +168,39 @@ pub fn tune(value: &Value, spec: &TuneSpec, base: &Path) -> Result<TuneResult, S
         })?;
         start.push(x.clamp(p.lower, p.upper).ln());
     }
+    Ok(start)
+}
+
+/// Tunes `spec.params` of the scenario `value` (its files resolved against `base`).
+///
+/// # Errors
+/// [`ScenarioError::Invalid`] naming the key for an empty parameter list, a budget below 3,
+/// a negative or non-finite weight, a key without a numeric value in the scenario (it is the
+/// starting point, clamped into the bounds), or a scenario that does not run with its own
+/// values.
+pub fn tune(value: &Value, spec: &TuneSpec, base: &Path) -> Result<TuneResult, ScenarioError> {
+    tune_with(value, spec, base, None, &|_| {})
+}
+
+/// [`tune`] that stops when `cancel` is set (no further simulation starts; the result is
+/// then [`crate::simulate::SimError::Cancelled`] at `t = 0`) and reports the number of simulations done
+/// to `progress` after each one (from the worker threads).
+///
+/// # Errors
+/// As [`tune`], and the cancellation.
+pub fn tune_with(
+    value: &Value,
+    spec: &TuneSpec,
+    base: &Path,
+    cancel: Option<&AtomicBool>,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<TuneResult, ScenarioError> {
+    let cancelled = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
+    let invalid = |key: &str, message: String| ScenarioError::Invalid {
+        key: key.to_string(),
+        message,
+    };
+    let start = starting_point(value, spec)?;
     let (lo, hi): (Vec<f64>, Vec<f64>) = spec
         .params
         .iter()
@@ -186,6 +214,7 @@ pub fn tune(value: &Value, spec: &TuneSpec, base: &Path) -> Result<TuneResult, S
     };
     let initial: Vec<f64> = start.iter().map(|v| v.exp()).collect();
     let initial_cost = evaluate(value, &spec.params, &initial, spec.weight, base);
+    progress(1);
     if initial_cost >= FAILED_COST {
         return Err(invalid(
             "tune",
@@ -212,11 +241,14 @@ pub fn tune(value: &Value, spec: &TuneSpec, base: &Path) -> Result<TuneResult, S
     let lambda = default_lambda.min(allowed).max(2);
     let generations = (allowed / lambda).max(1);
     let runs = AtomicUsize::new(0);
+    let finished = AtomicUsize::new(1);
     let objective = |y: &DVector<f64>| {
-        if runs.fetch_add(1, Ordering::Relaxed) >= allowed {
+        if cancelled() || runs.fetch_add(1, Ordering::Relaxed) >= allowed {
             return FAILED_COST;
         }
-        evaluate(value, &spec.params, &to_x(y), spec.weight, base)
+        let j = evaluate(value, &spec.params, &to_x(y), spec.weight, base);
+        progress(finished.fetch_add(1, Ordering::Relaxed) + 1);
+        j
     };
     let mut cma = CMAESOptions::new(start.clone(), sigma.max(1e-3))
         .population_size(lambda)
@@ -225,6 +257,11 @@ pub fn tune(value: &Value, spec: &TuneSpec, base: &Path) -> Result<TuneResult, S
         .build(objective)
         .map_err(|e| invalid("tune", format!("{e:?}")))?;
     let done = cma.run_parallel();
+    if cancelled() {
+        return Err(ScenarioError::Simulation(
+            crate::simulate::SimError::Cancelled { t: 0.0 },
+        ));
+    }
     let mut best = (initial, initial_cost);
     if let Some(b) = done.overall_best {
         if b.value < best.1 {

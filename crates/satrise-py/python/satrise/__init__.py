@@ -55,6 +55,7 @@ from satrise._satrise import (
     compare,
     design_gains,
     lyapunov_origin_rate,
+    tune,
 )
 from satrise._satrise import simulate as _native_simulate
 from satrise._satrise import sweep as _native_sweep
@@ -91,6 +92,7 @@ __all__ = [
     "plot",
     "simulate",
     "sweep",
+    "tune",
 ]
 
 

@@ -39,6 +39,7 @@ __all__ = [
     "simulate",
     "sweep",
     "cli_main",
+    "tune",
     "Comparison",
     "compare",
 ]
@@ -377,3 +378,13 @@ def sweep(
     logs: bool = False,
 ) -> dict[str, npt.NDArray[Any]]: ...
 def cli_main(args: Sequence[str]) -> tuple[int, str, str]: ...
+def tune(
+    scenario: _Scenario = None,
+    *,
+    params: Mapping[str, tuple[float, float]],
+    budget: int = 60,
+    weight: float = 1e-6,
+    seed: int = 1,
+    progress: _Progress = None,
+    **overrides: Any,
+) -> dict[str, Any]: ...
