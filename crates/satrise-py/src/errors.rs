@@ -236,7 +236,7 @@ pub fn python_signal(signal: &str) -> &str {
 /// `SimulationError`.
 pub fn sim(py: Python<'_>, e: &SimError) -> PyErr {
     match e {
-        SimError::Diverged { t, signal } => {
+        SimError::Diverged { t, signal, .. } => {
             let signal = python_signal(signal);
             simulation(py, e.to_string(), Some(*t), Some(signal))
         }

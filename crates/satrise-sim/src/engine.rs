@@ -21,6 +21,7 @@ use crate::controllers::{AnyController, ControlInput, Needs};
 use crate::dim_plant::DimPlant;
 use crate::disturbance::{Disturbance, DisturbanceSample};
 use crate::external::ExternalPlant;
+use crate::forward_failure::NOT_FINITE;
 use crate::log::LogRow;
 use crate::measurement::Sensor;
 use crate::metrics::{Metrics, MetricsAccumulator};
@@ -432,10 +433,18 @@ where
                 return Err(SimError::Cancelled { t });
             }
             if !finite(lp.x.q.as_slice()) {
-                return Err(SimError::Diverged { t, signal: "q" });
+                return Err(SimError::Diverged {
+                    t,
+                    signal: "q",
+                    problem: NOT_FINITE,
+                });
             }
             if !finite(lp.x.qdot.as_slice()) {
-                return Err(SimError::Diverged { t, signal: "q'" });
+                return Err(SimError::Diverged {
+                    t,
+                    signal: "q'",
+                    problem: NOT_FINITE,
+                });
             }
             self.control_sample(lp, setup, t)?;
             let k1_ready = shared_k1 && (k < samples || monitor.is_some());
@@ -547,6 +556,7 @@ where
             Err(SimError::Diverged {
                 t,
                 signal: why.signal(),
+                problem: why.problem(),
             })
         }
     }
@@ -562,10 +572,18 @@ where
         dx: &mut X<D>,
     ) -> Result<(), SimError> {
         if !finite(x.q.as_slice()) {
-            return Err(SimError::Diverged { t, signal: "q" });
+            return Err(SimError::Diverged {
+                t,
+                signal: "q",
+                problem: NOT_FINITE,
+            });
         }
         if !finite(x.qdot.as_slice()) {
-            return Err(SimError::Diverged { t, signal: "q'" });
+            return Err(SimError::Diverged {
+                t,
+                signal: "q'",
+                problem: NOT_FINITE,
+            });
         }
         if let (true, Some(controller)) = (setup.continuous, self.controller.satrise_mut()) {
             Self::model_terms_no_sensor(self.sim, p, &x.q, &x.qdot, t);
@@ -806,6 +824,7 @@ where
                 engine.step(&s.b, h).map_err(|_| SimError::Diverged {
                     t: tj,
                     signal: "external plant state",
+                    problem: NOT_FINITE,
                 })?;
             }
             engine.state(&mut s.q, &mut s.qdot);

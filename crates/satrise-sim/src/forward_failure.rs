@@ -57,6 +57,31 @@ impl ForwardFailure {
     }
 }
 
+impl ForwardFailure {
+    /// What is wrong with [`ForwardFailure::signal`]: `"is not positive definite"` for a
+    /// finite `M(q)` that is not, `"is not finite"` otherwise.
+    ///
+    /// # Example
+    /// ```
+    /// use satrise_sim::forward_failure::ForwardFailure;
+    /// use satrise_sim::simulate::SimError;
+    /// assert_eq!(ForwardFailure::NotPositiveDefinite.problem(), "is not positive definite");
+    /// assert_eq!(ForwardFailure::MassMatrix.problem(), "is not finite");
+    /// let f = ForwardFailure::NotPositiveDefinite;
+    /// let e = SimError::Diverged { t: 0.5, signal: f.signal(), problem: f.problem() };
+    /// assert!(e.to_string().ends_with("M(q) is not positive definite"), "{e}");
+    /// ```
+    pub const fn problem(self) -> &'static str {
+        match self {
+            Self::NotPositiveDefinite => "is not positive definite",
+            _ => NOT_FINITE,
+        }
+    }
+}
+
+/// The usual [`crate::simulate::SimError::Diverged`] problem.
+pub const NOT_FINITE: &str = "is not finite";
+
 fn finite<'a>(x: impl IntoIterator<Item = &'a f64>) -> bool {
     x.into_iter().all(|v| v.is_finite())
 }

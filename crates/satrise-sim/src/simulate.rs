@@ -86,14 +86,17 @@ pub enum SimError {
         /// What to change.
         hint: &'static str,
     },
-    /// The plant state became non-finite.
-    #[error("simulation diverged at t = {t:.6} s: {signal} is not finite")]
+    /// The plant state became non-finite, or `M(q)` stopped being positive definite.
+    #[error("simulation diverged at t = {t:.6} s: {signal} {problem}")]
     Diverged {
         /// Time in s.
         t: f64,
         /// The signal: "q", "q'", or the term of the forward dynamics that failed
         /// ([`crate::forward_failure::ForwardFailure::signal`]: "M(q)", "d(t)", "q''", ...).
         signal: &'static str,
+        /// What is wrong with it: "is not finite" or "is not positive definite"
+        /// ([`crate::forward_failure::ForwardFailure::problem`]).
+        problem: &'static str,
     },
     /// The controller refused a sample (it is then faulted).
     #[error("controller error at t = {t:.6} s: {source}")]
