@@ -32,7 +32,13 @@ fn assert_same(scenario: &Scenario, base: &Path, what: &str) -> bool {
         (Ok(a), Ok(b)) => {
             assert_eq!(a.log, b.log, "{what}: logs differ");
             assert_eq!(a.metrics, b.metrics, "{what}: metrics differ");
-            assert_eq!(a.monitor, b.monitor, "{what}: monitor differs");
+            // Compared through Debug (shortest round-trip floats): the certificate verdict holds
+            // NaN for quantities it does not define, and NaN != NaN under PartialEq.
+            assert_eq!(
+                format!("{:?}", a.monitor),
+                format!("{:?}", b.monitor),
+                "{what}: monitor differs"
+            );
             true
         }
         (Err(a), Err(b)) => {
