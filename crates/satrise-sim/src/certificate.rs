@@ -266,12 +266,22 @@ pub fn certify(
         }
     }
     let a = linearisation(alpha1, alpha2, alpha3, gamma1, gamma2);
-    let abscissa = a
-        .complex_eigenvalues()
-        .iter()
-        .map(|z| z.re)
-        .fold(f64::NEG_INFINITY, f64::max);
-    if !hurwitz_check(0, alpha1, alpha2, alpha3, gamma1, gamma2).holds() || abscissa >= 0.0 {
+    // The closed-form test first; the eigenvalues by a Schur decomposition with a bounded
+    // number of sweeps (nalgebra's `complex_eigenvalues` iterates without a limit and never
+    // returned for gains of 1e308, seen in the mutated-scenario tests).
+    let hurwitz = hurwitz_check(0, alpha1, alpha2, alpha3, gamma1, gamma2).holds();
+    let abscissa = if hurwitz {
+        nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 10_000).map_or(f64::NAN, |schur| {
+            schur
+                .complex_eigenvalues()
+                .iter()
+                .map(|z| z.re)
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+    } else {
+        f64::NAN
+    };
+    if !(hurwitz && abscissa < 0.0) {
         return Err(CertificateError::NotHurwitz(abscissa));
     }
     // Solve for X^ = T X T in the balanced coordinates z = T z^ (the structure is kept by a
