@@ -525,18 +525,42 @@ impl NLinkArm {
 #[derive(Debug)]
 pub struct UrdfRobot;
 
-fn options(
-    py: Python<'_>,
+/// The keyword options of `UrdfRobot.from_file` / `from_string`.
+struct UrdfKwargs<'a, 'py> {
     actuated: Option<Vec<String>>,
     locked: Option<BTreeMap<String, f64>>,
-    gravity: Option<&Bound<'_, PyAny>>,
-    friction_sharpness: Option<&Bound<'_, PyAny>>,
-) -> PyResult<ModelOptions> {
+    gravity: Option<&'a Bound<'py, PyAny>>,
+    friction_sharpness: Option<&'a Bound<'py, PyAny>>,
+    joint_order: &'a str,
+    accept_indefinite_inertia: bool,
+}
+
+fn options(py: Python<'_>, k: UrdfKwargs<'_, '_>) -> PyResult<ModelOptions> {
+    let UrdfKwargs {
+        actuated,
+        locked,
+        gravity,
+        friction_sharpness,
+        joint_order,
+        accept_indefinite_inertia,
+    } = k;
     let gravity = convert::opt_array::<3>(py, gravity, "gravity")?;
     let friction_sharpness = convert::opt_real(friction_sharpness, "friction_sharpness")?;
+    let joint_order = match joint_order {
+        "urdf" => robot::JointOrder::Urdf,
+        "pinocchio" => robot::JointOrder::Pinocchio,
+        other => {
+            return Err(errors::input(
+                py,
+                format!("joint_order must be \"urdf\" or \"pinocchio\", got {other:?}"),
+            ));
+        }
+    };
     let mut o = ModelOptions {
         actuated,
         locked: locked.unwrap_or_default().into_iter().collect(),
+        joint_order,
+        accept_indefinite_inertia,
         ..ModelOptions::default()
     };
     if let Some(g) = gravity {
@@ -546,11 +570,12 @@ fn options(
         o.gravity = g.into();
     }
     if let Some(k) = friction_sharpness {
-        // A URDF robot's Coulomb term is fs tanh(k q'): k = 0 would remove it silently.
-        if !(k.is_finite() && k > 0.0) {
+        // A URDF robot's Coulomb term is fs tanh(k q'): k = 0 turns it off, as on the
+        // analytic plants.
+        if !(k.is_finite() && k >= 0.0) {
             return Err(errors::input(
                 py,
-                format!("friction_sharpness must be finite and > 0, got {k}"),
+                format!("friction_sharpness must be finite and >= 0, got {k}"),
             ));
         }
         o.friction_sharpness = k;
@@ -579,9 +604,14 @@ impl UrdfRobot {
 impl UrdfRobot {
     /// Loads the URDF file at `path`. `actuated`: the joints to keep (default: every movable
     /// joint not locked); `locked`: joints fixed at the given values; `gravity` (m/s^2) in
-    /// the root frame; `friction_sharpness` k of `tanh(k qdot)`. Raises `UrdfError`.
+    /// the root frame; `friction_sharpness` k of `tanh(k qdot)` (0 turns the Coulomb term
+    /// off); `joint_order`: `"urdf"` (the file's depth-first order) or `"pinocchio"`
+    /// (Pinocchio's `model.names[1:]`); `accept_indefinite_inertia`: load links whose
+    /// rotational inertia is not positive semidefinite, as Pinocchio does, with a message in
+    /// `warnings` (M(q) may then be indefinite). Raises `UrdfError`.
     #[staticmethod]
-    #[pyo3(signature = (path, *, actuated=None, locked=None, gravity=None, friction_sharpness=None))]
+    #[pyo3(signature = (path, *, actuated=None, locked=None, gravity=None, friction_sharpness=None, joint_order="urdf", accept_indefinite_inertia=false))]
+    #[allow(clippy::too_many_arguments)]
     fn from_file(
         py: Python<'_>,
         path: PathBuf,
@@ -589,15 +619,28 @@ impl UrdfRobot {
         locked: Option<BTreeMap<String, f64>>,
         gravity: Option<&Bound<'_, PyAny>>,
         friction_sharpness: Option<&Bound<'_, PyAny>>,
+        joint_order: &str,
+        accept_indefinite_inertia: bool,
     ) -> PyResult<Py<Self>> {
-        let o = options(py, actuated, locked, gravity, friction_sharpness)?;
+        let o = options(
+            py,
+            UrdfKwargs {
+                actuated,
+                locked,
+                gravity,
+                friction_sharpness,
+                joint_order,
+                accept_indefinite_inertia,
+            },
+        )?;
         let init = urdf_robot(UrdfPlant::from_urdf_file(&path, &o), py)?;
         Py::new(py, init)
     }
 
     /// Parses URDF text; options as `from_file`. Raises `UrdfError`.
     #[staticmethod]
-    #[pyo3(signature = (xml, *, actuated=None, locked=None, gravity=None, friction_sharpness=None))]
+    #[pyo3(signature = (xml, *, actuated=None, locked=None, gravity=None, friction_sharpness=None, joint_order="urdf", accept_indefinite_inertia=false))]
+    #[allow(clippy::too_many_arguments)]
     fn from_string(
         py: Python<'_>,
         xml: &str,
@@ -605,10 +648,31 @@ impl UrdfRobot {
         locked: Option<BTreeMap<String, f64>>,
         gravity: Option<&Bound<'_, PyAny>>,
         friction_sharpness: Option<&Bound<'_, PyAny>>,
+        joint_order: &str,
+        accept_indefinite_inertia: bool,
     ) -> PyResult<Py<Self>> {
-        let o = options(py, actuated, locked, gravity, friction_sharpness)?;
+        let o = options(
+            py,
+            UrdfKwargs {
+                actuated,
+                locked,
+                gravity,
+                friction_sharpness,
+                joint_order,
+                accept_indefinite_inertia,
+            },
+        )?;
         let init = urdf_robot(UrdfPlant::from_urdf_str(xml, &o), py)?;
         Py::new(py, init)
+    }
+
+    /// What the loader accepted but a user should know (e.g. an indefinite link inertia
+    /// loaded with `accept_indefinite_inertia=True`), one message each.
+    #[getter]
+    fn warnings(slf: PyRef<'_, Self>) -> Vec<String> {
+        Self::model(&slf)
+            .map(|m| m.warnings().to_vec())
+            .unwrap_or_default()
     }
 
     /// The robot's name.

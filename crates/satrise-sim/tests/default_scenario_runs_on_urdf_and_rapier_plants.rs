@@ -56,3 +56,33 @@ fn default_scenario_tracks_on_the_rapier_engine() {
     assert!(m.max_u.iter().zip(&m.limit).all(|(u, l)| u <= l));
     assert!(m.rms_e1 < 1e-3, "RMS e1 on rapier = {}", m.rms_e1);
 }
+
+/// `friction_sharpness = 0` turns the Coulomb term off on both forms of the arm alike (the URDF
+/// loader refused 0 while the analytic arm took it).
+#[test]
+fn zero_friction_sharpness_means_the_same_on_both_forms() {
+    let run = |urdf_form: bool| {
+        let mut s = Scenario::default_scenario().unwrap();
+        s.simulation.monitor = false;
+        s.simulation.duration = 2.0;
+        if let PlantSpec::TwoLink {
+            urdf,
+            friction_sharpness,
+            ..
+        } = &mut s.plant
+        {
+            *urdf = urdf_form;
+            *friction_sharpness = Some(0.0);
+        }
+        s.build(Path::new(".")).unwrap().run(&mut |_| {}).unwrap()
+    };
+    let (a, b) = (run(false), run(true));
+    let max_dq = a
+        .log
+        .q
+        .iter()
+        .zip(&b.log.q)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    assert!(max_dq < 1e-8, "max |q_urdf - q_analytic| = {max_dq}");
+}

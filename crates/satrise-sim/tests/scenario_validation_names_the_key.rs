@@ -26,10 +26,10 @@ fn silently_accepted_values_are_errors_naming_their_key() {
             "plant.friction_sharpness",
         ),
         (
-            "zero friction sharpness on the URDF two-link arm",
+            "negative friction sharpness on the URDF two-link arm",
             "kind = \"two_link\" ",
-            "kind = \"two_link\"\nurdf = true\nfriction_sharpness = 0.0\n",
-            "plant.friction_sharpness: must be finite and > 0",
+            "kind = \"two_link\"\nurdf = true\nfriction_sharpness = -1.0\n",
+            "plant.friction_sharpness: must be finite and >= 0",
         ),
         (
             "negative viscous friction",

@@ -131,6 +131,16 @@ pub enum RobotError {
         /// The joint.
         joint: String,
     },
+    /// A [`ModelOptions`](super::ModelOptions) value out of its range.
+    #[error("{option} = {value} is invalid (must be {requirement})")]
+    InvalidOption {
+        /// The option's field name, e.g. `friction_sharpness`.
+        option: &'static str,
+        /// The offending value.
+        value: f64,
+        /// What the value must be.
+        requirement: &'static str,
+    },
     /// A number in the URDF (origin, axis, limit, dynamics, inertial) is NaN or infinite.
     #[error("non-finite value in {element}")]
     NonFinite {

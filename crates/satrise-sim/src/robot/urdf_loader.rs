@@ -483,9 +483,12 @@ fn build(
         }
         .into());
     }
-    if !(options.friction_sharpness.is_finite() && options.friction_sharpness > 0.0) {
-        return Err(RobotError::NonFinite {
-            element: format!("friction_sharpness option {}", options.friction_sharpness),
+    // k = 0 is allowed as on the analytic plants: it turns the Coulomb term fs tanh(k q') off.
+    if !(options.friction_sharpness.is_finite() && options.friction_sharpness >= 0.0) {
+        return Err(RobotError::InvalidOption {
+            option: "friction_sharpness",
+            value: options.friction_sharpness,
+            requirement: "finite and >= 0",
         }
         .into());
     }

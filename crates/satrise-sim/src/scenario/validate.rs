@@ -60,7 +60,6 @@ impl Scenario {
                 fd,
                 fs,
                 friction_sharpness,
-                urdf,
                 ..
             } => {
                 for (name, v) in [("fd", fd), ("fs", fs)] {
@@ -68,11 +67,10 @@ impl Scenario {
                         nonnegative(|| format!("plant.{name}[{i}]"), *x)?;
                     }
                 }
-                match friction_sharpness {
-                    // The URDF loader's tanh(k q') needs k > 0 (it called 0 "non-finite").
-                    Some(k) if *urdf => positive(|| "plant.friction_sharpness".into(), *k)?,
-                    Some(k) => nonnegative(|| "plant.friction_sharpness".into(), *k)?,
-                    None => {}
+                // k = 0 turns the Coulomb term fs tanh(k q') off, on the analytic arm and on its
+                // URDF form alike.
+                if let Some(k) = friction_sharpness {
+                    nonnegative(|| "plant.friction_sharpness".into(), *k)?;
                 }
             }
             PlantSpec::Pendulum {
