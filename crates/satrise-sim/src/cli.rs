@@ -364,6 +364,9 @@ fn run(
     let mut built = scenario
         .build(&base)
         .map_err(|e: ScenarioError| e.to_string())?;
+    for w in built.warnings() {
+        let _ = writeln!(err, "warning: {w}");
+    }
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let resolved = write_resolved(&scenario, &base, dir)?;
     let ext = match format {

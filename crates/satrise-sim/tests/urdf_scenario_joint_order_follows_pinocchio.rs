@@ -58,3 +58,54 @@ fn joint_order_key_selects_pinocchio_order() {
         "{err}"
     );
 }
+
+/// `plant.accept_indefinite_inertia = true` loads a link whose inertia is indefinite (as
+/// Pinocchio does) and `satrise run` prints the loader's warning; without the key the scenario
+/// is refused naming the link.
+#[test]
+fn accept_indefinite_inertia_key_loads_with_a_printed_warning() {
+    let dir = std::env::temp_dir().join(format!("satrise-indefinite-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // ixx = -0.05 breaks the triangle inequality on the moving link "left".
+    let xml = FORK.replacen(
+        "<inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial></link>\n  <joint",
+        "<inertia ixx=\"-0.05\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial></link>\n  <joint",
+        1,
+    );
+    assert_ne!(xml, FORK);
+    std::fs::write(dir.join("fork.urdf"), &xml).unwrap();
+    let refused: PlantSpec = toml::from_str("kind = \"urdf\"\npath = \"fork.urdf\"\n").unwrap();
+    let err = refused.build(&dir).unwrap_err().to_string();
+    assert!(err.contains("left"), "{err}");
+
+    // The default scenario (two joints) on this robot, for 10 ms.
+    let default = include_str!("../scenarios/default.toml");
+    let plant_line = default
+        .lines()
+        .find(|l| l.starts_with("kind = \"two_link\""))
+        .unwrap();
+    let scenario = default
+        .replacen(
+            plant_line,
+            "kind = \"urdf\"\npath = \"fork.urdf\"\naccept_indefinite_inertia = true",
+            1,
+        )
+        .replacen("duration = 20.0", "duration = 0.01", 1);
+    assert!(scenario.contains("duration = 0.01"));
+    std::fs::write(dir.join("s.toml"), scenario).unwrap();
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let code = satrise_sim::cli::main_with(
+        [
+            "run".to_string(),
+            dir.join("s.toml").display().to_string(),
+            "--out".into(),
+            dir.join("out").display().to_string(),
+        ],
+        &mut out,
+        &mut err,
+    );
+    let err = String::from_utf8_lossy(&err).to_string();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("warning:") && err.contains("left"), "{err}");
+}

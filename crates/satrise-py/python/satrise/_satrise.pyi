@@ -279,6 +279,8 @@ class UrdfRobot(Plant):
         locked: Optional[Mapping[str, float]] = None,
         gravity: Optional[tuple[float, float, float]] = None,
         friction_sharpness: Optional[float] = None,
+        joint_order: str = "urdf",
+        accept_indefinite_inertia: bool = False,
     ) -> "UrdfRobot": ...
     @staticmethod
     def from_string(
@@ -288,7 +290,11 @@ class UrdfRobot(Plant):
         locked: Optional[Mapping[str, float]] = None,
         gravity: Optional[tuple[float, float, float]] = None,
         friction_sharpness: Optional[float] = None,
+        joint_order: str = "urdf",
+        accept_indefinite_inertia: bool = False,
     ) -> "UrdfRobot": ...
+    @property
+    def warnings(self) -> list[str]: ...
     @property
     def name(self) -> str: ...
     @property

@@ -346,12 +346,14 @@ impl PlantSpec {
                 actuated,
                 locked,
                 joint_order,
+                accept_indefinite_inertia,
             } => {
                 let full = base.join(path);
                 let options = ModelOptions {
                     actuated: actuated.clone(),
                     locked: locked.iter().map(|(k, v)| (k.clone(), *v)).collect(),
                     joint_order: (*joint_order).into(),
+                    accept_indefinite_inertia: *accept_indefinite_inertia,
                     ..ModelOptions::default()
                 };
                 AnyPlant::Urdf(
@@ -553,12 +555,14 @@ impl Scenario {
                     actuated,
                     locked,
                     joint_order,
+                    accept_indefinite_inertia,
                 },
             ) => {
                 let options = ModelOptions {
                     actuated: actuated.clone(),
                     locked: locked.iter().map(|(k, v)| (k.clone(), *v)).collect(),
                     joint_order: (*joint_order).into(),
+                    accept_indefinite_inertia: *accept_indefinite_inertia,
                     ..ModelOptions::default()
                 };
                 Some(
@@ -609,6 +613,22 @@ impl Scenario {
 }
 
 impl Built {
+    /// What the URDF loader accepted but a user should know (e.g. an indefinite link inertia
+    /// loaded with `plant.accept_indefinite_inertia = true`), for the plant and, prefixed
+    /// `model:`, for the controller's model where it is a different robot.
+    pub fn warnings(&self) -> Vec<String> {
+        let of = |p: &AnyPlant| match p {
+            AnyPlant::Urdf(u) => u.model().warnings().to_vec(),
+            _ => Vec::new(),
+        };
+        let mut w = of(&self.plant);
+        let model = of(&self.model.inner);
+        if model != w {
+            w.extend(model.into_iter().map(|m| format!("model: {m}")));
+        }
+        w
+    }
+
     /// Runs the built scenario, keeping every logged sample in memory.
     ///
     /// # Errors

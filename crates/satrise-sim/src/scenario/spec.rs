@@ -124,6 +124,10 @@ pub enum PlantSpec {
         /// depth-first order) or `"pinocchio"` (Pinocchio's `model.names` order).
         #[serde(default)]
         joint_order: JointOrderSpec,
+        /// Load links whose rotational inertia is not positive semidefinite (as Pinocchio
+        /// does), with a warning, instead of failing (default false).
+        #[serde(default)]
+        accept_indefinite_inertia: bool,
     },
 }
 
