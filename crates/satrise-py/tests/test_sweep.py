@@ -81,3 +81,15 @@ def test_ragged_grid_values_become_an_object_column() -> None:
         assert r.monitor is not None
         assert table["origin_rate"][i] == r.monitor["origin_rate"]
     assert table["rms_e1"][0] != table["rms_e1"][1]
+
+
+def test_an_overflowing_run_is_reported_in_the_error_column_and_the_others_are_kept() -> None:
+    """A run whose metric overflows (q0 = [1e200, -1e200]) is one failed row, naming the
+    metric, with NaN metrics; the finite run beside it is unaffected."""
+    table = satrise.sweep(
+        grid={"simulation.duration": [0.1], "simulation.q0": [[0.5, -0.5], [1e200, -1e200]]},
+    )
+    assert table["error"][0] is None
+    assert "the run's metric rms_e1 overflowed although every input was finite" in table["error"][1]
+    assert np.isfinite(table["rms_e1"][0])
+    assert np.isnan(table["rms_e1"][1])
