@@ -67,6 +67,7 @@ mod friction;
 mod gravity;
 mod model;
 mod model_options;
+mod payload;
 mod rnea;
 pub mod spatial;
 pub mod synthetic;
@@ -92,6 +93,7 @@ pub use model_options::{
     DEFAULT_FRICTION_SHARPNESS, DEFAULT_GRAVITY, DEFAULT_MAX_URDF_BYTES, DEFAULT_MAX_URDF_DEPTH,
     JointOrder, ModelOptions,
 };
+pub use payload::{Payload, PayloadError};
 pub use rnea::{coriolis_product, coriolis_product_unchecked, rnea, rnea_unchecked};
 pub use urdf_loader::{MAX_INERTIA, MAX_LENGTH, MAX_MASS, parse_urdf};
 pub use urdf_plant::UrdfPlant;

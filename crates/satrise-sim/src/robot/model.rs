@@ -69,6 +69,8 @@ pub struct Model {
     pub(crate) gravity: Vector3<f64>,
     pub(crate) auto_locked: Vec<String>,
     pub(crate) warnings: Vec<String>,
+    /// Every URDF link: name, body holding it (`None`: the fixed base), placement in it.
+    pub(crate) link_frames: Vec<(String, Option<usize>, Se3)>,
 }
 
 impl Model {

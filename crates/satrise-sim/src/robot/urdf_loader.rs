@@ -611,6 +611,7 @@ fn build(
     let mut body_links: Vec<Vec<String>> = Vec::new();
     let mut body_joint: Vec<usize> = Vec::new();
     let mut warnings: Vec<String> = Vec::new();
+    let mut link_frames: Vec<(String, Option<usize>, Se3)> = Vec::new();
     // (link, body holding the link's parent, placement of the link (or joint) frame in that
     // body, the actuated joint creating a new body).
     let mut stack: Vec<(usize, Option<usize>, Se3, Option<usize>)> =
@@ -635,6 +636,7 @@ fn build(
             }
             _ => (parent_body, placement),
         };
+        link_frames.push((link_name(link), body, in_body));
         if let Some(b) = body {
             if let Some(li) = inertias.get(link) {
                 if !li.positive_semidefinite {
@@ -783,5 +785,6 @@ fn build(
         gravity: options.gravity,
         auto_locked,
         warnings,
+        link_frames,
     })
 }
