@@ -58,6 +58,21 @@ pub enum Command {
     },
     /// Check the paper's conditions (23)-(26) for given gains, or design gains.
     Gains(GainsArgs),
+    /// Run the scenario's controller over its `[uncertainty]` set (payload and inertia-scale
+    /// ranges of the plant) in satrise's own simulator; print the worst case and the
+    /// tolerated range, write `robustness.csv` and `robustness.svg`. Exit code 1 when a case
+    /// fails.
+    Robustness {
+        /// A scenario TOML file with an `[uncertainty]` table.
+        scenario: PathBuf,
+        /// Output directory.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+        /// Choose the controller's model (nominal, upper or scaled M) so that the whole set
+        /// passes, verified by the robustness run; write `designed.toml`.
+        #[arg(long)]
+        design: bool,
+    },
     /// Tune gains on a scenario by CMA-ES with a fixed budget of simulations, minimising
     /// RMS e1 + weight * mean_i(torque variation_i / limit_i); print the best values and
     /// write the tuned scenario.
@@ -212,6 +227,11 @@ pub fn main_with_cancel<I: IntoIterator<Item = String>>(
         }
         Command::Gains(a) => gains(&a, out),
         Command::Tune(a) => tune_cmd(&a, out),
+        Command::Robustness {
+            scenario,
+            out: dir,
+            design,
+        } => robustness_cmd(&scenario, &dir, design, out, cancel),
     };
     match result {
         Ok(()) => 0,
@@ -287,6 +307,66 @@ fn compare_cmd(
     let _ = writeln!(out, "scenario: {name}\n\n{table}");
     let _ = writeln!(out, "wrote {}\nwrote {}", md.display(), svg.display());
     Ok(())
+}
+
+/// `satrise robustness` ([`crate::robustness`]).
+fn robustness_cmd(
+    path: &Path,
+    dir: &Path,
+    design: bool,
+    out: &mut dyn Write,
+    cancel: Option<&AtomicBool>,
+) -> Result<(), String> {
+    use crate::robustness as rb;
+    let (scenario, base, name) = load(Some(path))?;
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let mut bar = progress_bar();
+    let report = if design {
+        let d = rb::design(&scenario, &base, cancel, &mut bar).map_err(|e| e.to_string())?;
+        let _ = writeln!(out, "scenario: {name}");
+        for (what, r) in &d.tried {
+            let passed = r.cases.iter().filter(|c| c.passed).count();
+            let _ = writeln!(out, "{what}: {passed} of {} cases pass", r.cases.len());
+        }
+        match (&d.scenario, &d.chosen) {
+            (Some(s), Some(what)) => {
+                let p = dir.join("designed.toml");
+                std::fs::write(&p, s.to_toml().map_err(|e| e.to_string())?)
+                    .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
+                let _ = writeln!(out, "chosen: {what}\nwrote {}", p.display());
+            }
+            _ => {
+                let _ = writeln!(
+                    out,
+                    "{}",
+                    d.impossible.as_deref().unwrap_or("no candidate passes")
+                );
+            }
+        }
+        d.tried
+            .last()
+            .map(|(_, r)| r.clone())
+            .ok_or("no candidate was tried")?
+    } else {
+        let _ = writeln!(out, "scenario: {name}");
+        rb::robustness(&scenario, &base, cancel, &mut bar).map_err(|e| e.to_string())?
+    };
+    let csv = dir.join("robustness.csv");
+    std::fs::write(&csv, rb::table_csv(&report))
+        .map_err(|e| format!("cannot write {}: {e}", csv.display()))?;
+    let svg = dir.join("robustness.svg");
+    rb::write_plot(&report, &svg).map_err(|e| format!("cannot write {}: {e}", svg.display()))?;
+    let _ = write!(out, "{}", rb::summary(&report));
+    let _ = writeln!(out, "wrote {}\nwrote {}", csv.display(), svg.display());
+    if report.all_pass() {
+        Ok(())
+    } else {
+        Err(format!(
+            "the robustness report fails: {} of {} cases fail",
+            report.cases.iter().filter(|c| !c.passed).count(),
+            report.cases.len()
+        ))
+    }
 }
 
 /// Plots of a long run show at most this many samples (the CSV keeps every logged one).
@@ -475,8 +555,18 @@ pub fn summary(name: &str, r: &SimResult) -> String {
     let _ = writeln!(
         s,
         "{:<40} {:>14.3e}",
-        format!("RMS |e1| from t = {:.2} s (rad)", m.window_start),
+        format!("RMS ||e1|| from t = {:.2} s (rad)", m.window_start),
         m.rms_e1
+    );
+    let _ = writeln!(
+        s,
+        "{:<40} {:>14}",
+        "  RMS e1_i per joint (rad)",
+        m.rms_e1_joint
+            .iter()
+            .map(|x| format!("{x:.3e}"))
+            .collect::<Vec<_>>()
+            .join(" / ")
     );
     let _ = writeln!(
         s,
@@ -699,7 +789,12 @@ fn scenario_bounds(
     use crate::bounds::{estimate_m_lower, estimate_nd_bounds};
     use crate::plant::Plant;
     use crate::trajectory::{Trajectory, TrajectorySample};
-    let scenario = Scenario::from_file(path).map_err(|e| e.to_string())?;
+    let scenario = if effort_limits {
+        // gamma1 comes from the URDF: the scenario needs no `[controller]` table.
+        crate::robustness::without_controller(path).map_err(|e| e.to_string())?
+    } else {
+        Scenario::from_file(path).map_err(|e| e.to_string())?
+    };
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let built = scenario.build(&base).map_err(|e| e.to_string())?;
     let n = built.plant.dof();
@@ -916,6 +1011,12 @@ fn certificate_lines(_: &Gains<f64, Dyn>) -> String {
 fn gains_period(a: &GainsArgs) -> Result<f64, String> {
     let period = match (a.period, &a.scenario) {
         (Some(t), _) => t,
+        (None, Some(p)) if a.effort_limits => {
+            crate::robustness::without_controller(p)
+                .map_err(|e| e.to_string())?
+                .simulation
+                .period
+        }
         (None, Some(p)) => {
             crate::scenario::Scenario::from_file(p)
                 .map_err(|e| e.to_string())?

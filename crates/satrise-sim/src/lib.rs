@@ -46,6 +46,7 @@ pub mod plants;
 pub mod plot;
 pub mod rapier_plant;
 pub mod robot;
+pub mod robustness;
 pub mod run_files;
 pub mod scenario;
 pub mod simulate;

@@ -384,12 +384,13 @@ impl Scenario {
         controller: &ControllerSpec,
     ) -> Result<Built, ScenarioError> {
         self.validate()?;
-        let plant = self.plant.build(base)?;
+        let mut plant = self.plant.build(base)?;
         let n = plant.dof();
-        let model_inner = match &self.model.plant {
+        let mut model_inner = match &self.model.plant {
             Some(spec) => spec.build(base)?,
             None => plant.clone(),
         };
+        super::uncertainty::apply_payloads(&self.payloads, &mut plant, &mut model_inner)?;
         if model_inner.dof() != n {
             return Err(invalid(
                 "model.plant",
@@ -544,6 +545,17 @@ impl Scenario {
                 Sensor::new(n, cfg).map_err(ScenarioError::Sensor)
             })
             .transpose()?;
+        if self.simulation.engine == EngineSpec::Rapier
+            && self
+                .payloads
+                .iter()
+                .any(|p| p.on != super::PayloadTarget::Model)
+        {
+            return Err(invalid(
+                "payloads",
+                "a payload on the plant needs simulation.engine = \"rk4\" (the rapier plant is built from the URDF alone)",
+            ));
+        }
         let external = match (self.simulation.engine, &self.plant) {
             (EngineSpec::Rk4, _) => None,
             (

@@ -8,11 +8,13 @@
 mod build;
 mod overrides;
 mod spec;
+mod uncertainty;
 mod validate;
 
 pub use build::Built;
 pub use overrides::set_dotted;
 pub use spec::*;
+pub use uncertainty::*;
 
 use crate::measurement::SensorError;
 use crate::plants::NLinkError;

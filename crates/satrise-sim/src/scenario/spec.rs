@@ -34,6 +34,12 @@ pub struct Scenario {
     /// The controllers `satrise compare` runs beside `controller` (ignored by `run`).
     #[serde(default)]
     pub baselines: Vec<ControllerSpec>,
+    /// Payloads attached to links of a URDF plant or model (see [`super::PayloadSpec`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub payloads: Vec<super::PayloadSpec>,
+    /// The uncertainty set of `satrise robustness` (ignored by `run`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uncertainty: Option<super::UncertaintySpec>,
 }
 
 /// One number per joint of the two-link arm under `key`; serde's own errors ("invalid

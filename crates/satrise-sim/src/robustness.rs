@@ -1,0 +1,784 @@
+//! `satrise robustness`: the designed controller run over a scenario's uncertainty set
+//! (`[uncertainty]`, see [`crate::scenario::UncertaintySpec`]) in satrise's own simulator,
+//! with the controller's model kept as the scenario declares it. Reports every case, the
+//! worst one, the tolerated range (the largest payload, the range of inertia scales, for
+//! which every case passes), a CSV table and an SVG plot; and [`design`], which picks the
+//! controller's model (nominal, upper or scaled) so that the whole set passes.
+//!
+//! A case passes when the largest per-joint RMS of `e1` (over the metric window) is at most
+//! `uncertainty.tolerance` and the share of time near the torque bound
+//! (`metrics.saturation_threshold`, default 95 %) is at most `uncertainty.max_bound_share`.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::sync::atomic::AtomicBool;
+
+use crate::any_plant::AnyPlant;
+use crate::plot::Figure;
+use crate::robot::Payload;
+use crate::scenario::{
+    PayloadSpec, PayloadTarget, SamplingSpec, Scenario, ScenarioError, UncertaintySpec,
+    add_payloads, scale_inertias,
+};
+use crate::simulate::{RunControl, SimError};
+use crate::sink::MemorySink;
+
+/// At most this many cases in a set.
+pub const MAX_CASES: usize = 10_000;
+
+/// One member of the uncertainty set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    /// Payload mass on `uncertainty.payload.link` (kg), when the set has a payload range.
+    pub payload_mass: Option<f64>,
+    /// Factor on every body's inertia, when the set has `inertia_scale`.
+    pub inertia_scale: Option<f64>,
+    /// Factor on the body holding each link of `link_inertia_scale`.
+    pub link_scales: Vec<(String, f64)>,
+}
+
+/// The outcome of one case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseResult {
+    /// The case.
+    pub case: Case,
+    /// RMS of the norm of `e1` (rad).
+    pub rms_e1: f64,
+    /// RMS of each `e1_i` (rad).
+    pub rms_e1_joint: Vec<f64>,
+    /// Largest per-joint RMS `e1_i` (rad): what the tolerance is compared with.
+    pub worst_joint_rms: f64,
+    /// Share of samples near the torque bound.
+    pub bound_share: f64,
+    /// Largest `max |u_i| / gamma1_i`.
+    pub max_torque_ratio: f64,
+    /// Whether the case passes.
+    pub passed: bool,
+    /// Why the run failed (diverged, ...), if it did.
+    pub error: Option<String>,
+}
+
+/// The robustness report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobustnessReport {
+    /// Tolerance on the largest per-joint RMS e1 (rad).
+    pub tolerance: f64,
+    /// Largest share of time near the bound that passes.
+    pub max_bound_share: f64,
+    /// Threshold (share of gamma1) for "near the bound".
+    pub saturation_threshold: f64,
+    /// Every case, in the set's order.
+    pub cases: Vec<CaseResult>,
+    /// Index of the worst case (largest per-joint RMS e1; failed runs first).
+    pub worst: usize,
+    /// Largest payload mass such that every case with at most that mass passes (`None`: no
+    /// payload range, or the lightest fails).
+    pub tolerated_payload: Option<f64>,
+    /// Range of `inertia_scale` around the one nearest 1 over which every case passes
+    /// (`None`: no such range in the set, or that case fails).
+    pub tolerated_scale: Option<[f64; 2]>,
+}
+
+impl RobustnessReport {
+    /// Whether every case passes.
+    pub fn all_pass(&self) -> bool {
+        self.cases.iter().all(|c| c.passed)
+    }
+
+    /// The worst case.
+    pub fn worst_case(&self) -> Option<&CaseResult> {
+        self.cases.get(self.worst)
+    }
+}
+
+fn invalid(key: &str, message: impl Into<String>) -> ScenarioError {
+    ScenarioError::Invalid {
+        key: key.to_owned(),
+        message: message.into(),
+    }
+}
+
+fn check_range(key: &str, r: [f64; 2], positive: bool) -> Result<(), ScenarioError> {
+    let [lo, hi] = r;
+    let ok_lo = if positive { lo > 0.0 } else { lo >= 0.0 };
+    if !(lo.is_finite() && hi.is_finite() && ok_lo && lo <= hi) {
+        return Err(invalid(
+            key,
+            format!(
+                "[{lo}, {hi}] must be finite with {} lower <= upper",
+                if positive { "0 <" } else { "0 <=" }
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Checks the uncertainty set's keys.
+///
+/// # Errors
+/// [`ScenarioError::Invalid`] naming the key.
+pub fn validate(u: &UncertaintySpec) -> Result<(), ScenarioError> {
+    if let Some(p) = &u.payload {
+        check_range("uncertainty.payload.mass", p.mass, false)?;
+        Payload::rigid_body(p.link.clone(), p.mass[1], p.com, p.inertia)
+            .check()
+            .map_err(|e| invalid("uncertainty.payload", e.to_string()))?;
+    }
+    if let Some(r) = u.inertia_scale {
+        check_range("uncertainty.inertia_scale", r, true)?;
+    }
+    for (link, r) in &u.link_inertia_scale {
+        check_range(&format!("uncertainty.link_inertia_scale.{link}"), *r, true)?;
+    }
+    if u.points == 0 {
+        return Err(invalid("uncertainty.points", "must be >= 1"));
+    }
+    if !(u.tolerance.is_finite() && u.tolerance > 0.0) {
+        return Err(invalid(
+            "uncertainty.tolerance",
+            "must be finite and > 0 (rad)",
+        ));
+    }
+    if !(0.0..=1.0).contains(&u.max_bound_share) {
+        return Err(invalid("uncertainty.max_bound_share", "must lie in [0, 1]"));
+    }
+    let axes = usize::from(u.payload.is_some())
+        + usize::from(u.inertia_scale.is_some())
+        + u.link_inertia_scale.len();
+    if axes == 0 {
+        return Err(invalid(
+            "uncertainty",
+            "declares no range (payload, inertia_scale or link_inertia_scale)",
+        ));
+    }
+    let count = match u.sampling {
+        SamplingSpec::Random => Some(u.points),
+        SamplingSpec::Grid => u32::try_from(axes)
+            .ok()
+            .and_then(|a| u.points.checked_pow(a)),
+    };
+    match count {
+        Some(c) if c <= MAX_CASES => Ok(()),
+        _ => Err(invalid(
+            "uncertainty.points",
+            format!("the set would have more than {MAX_CASES} cases"),
+        )),
+    }
+}
+
+/// SplitMix64: a small, reproducible generator for random sampling.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The cases of the set: the grid's combinations (payload fastest) or the random samples.
+///
+/// # Errors
+/// As [`validate`].
+pub fn cases(u: &UncertaintySpec) -> Result<Vec<Case>, ScenarioError> {
+    validate(u)?;
+    let mut ranges: Vec<[f64; 2]> = Vec::new();
+    if let Some(p) = &u.payload {
+        ranges.push(p.mass);
+    }
+    if let Some(r) = u.inertia_scale {
+        ranges.push(r);
+    }
+    ranges.extend(u.link_inertia_scale.values().copied());
+    let points: Vec<Vec<f64>> = match u.sampling {
+        SamplingSpec::Grid => {
+            let per: Vec<Vec<f64>> = ranges
+                .iter()
+                .map(|&[lo, hi]| {
+                    if u.points == 1 || hi <= lo {
+                        vec![hi]
+                    } else {
+                        let step = (hi - lo) / (u.points - 1) as f64;
+                        (0..u.points)
+                            .map(|k| {
+                                if k + 1 == u.points {
+                                    hi
+                                } else {
+                                    lo + step * k as f64
+                                }
+                            })
+                            .collect()
+                    }
+                })
+                .collect();
+            // Case k's value on each axis: k's digits in the axes' bases, the first axis
+            // (the payload) fastest.
+            let total: usize = per.iter().map(Vec::len).product();
+            (0..total)
+                .map(|k| {
+                    let mut rest = k;
+                    per.iter()
+                        .map(|axis| {
+                            let len = axis.len().max(1);
+                            let v = axis.get(rest % len).copied().unwrap_or(f64::NAN);
+                            rest /= len;
+                            v
+                        })
+                        .collect()
+                })
+                .collect()
+        }
+        SamplingSpec::Random => {
+            let mut rng = SplitMix(u.seed);
+            (0..u.points)
+                .map(|_| {
+                    ranges
+                        .iter()
+                        .map(|&[lo, hi]| lo + (hi - lo) * rng.uniform())
+                        .collect()
+                })
+                .collect()
+        }
+    };
+    Ok(points
+        .into_iter()
+        .map(|v| {
+            let mut it = v.into_iter();
+            let payload_mass = u.payload.as_ref().and_then(|_| it.next());
+            let inertia_scale = u.inertia_scale.and_then(|_| it.next());
+            let link_scales = u
+                .link_inertia_scale
+                .keys()
+                .zip(it)
+                .map(|(k, x)| (k.clone(), x))
+                .collect();
+            Case {
+                payload_mass,
+                inertia_scale,
+                link_scales,
+            }
+        })
+        .collect())
+}
+
+/// Applies a case to a plant: the payload and the inertia scales (scales first, so that the
+/// payload is not scaled).
+///
+/// # Errors
+/// [`ScenarioError::Invalid`] naming the `uncertainty` key the plant refuses.
+pub fn apply_case(
+    u: &UncertaintySpec,
+    case: &Case,
+    plant: &mut AnyPlant,
+) -> Result<(), ScenarioError> {
+    let mut scales: Vec<(String, f64)> = case.link_scales.clone();
+    if let Some(s) = case.inertia_scale {
+        scales.push(("*".into(), s));
+    }
+    if !scales.is_empty() {
+        scale_inertias(plant, &scales, "uncertainty.link_inertia_scale")?;
+    }
+    if let (Some(p), Some(m)) = (&u.payload, case.payload_mass) {
+        add_payloads(plant, &[range_payload(p, m)], "uncertainty.payload")?;
+    }
+    Ok(())
+}
+
+fn range_payload(p: &crate::scenario::PayloadRangeSpec, mass: f64) -> Payload {
+    let share = if p.mass[1] > 0.0 {
+        mass / p.mass[1]
+    } else {
+        0.0
+    };
+    Payload::rigid_body(p.link.clone(), mass, p.com, p.inertia.map(|x| x * share))
+}
+
+fn uncertainty(scenario: &Scenario) -> Result<&UncertaintySpec, ScenarioError> {
+    scenario.uncertainty.as_ref().ok_or_else(|| {
+        invalid(
+            "uncertainty",
+            "is missing: robustness needs an [uncertainty] table",
+        )
+    })
+}
+
+/// Runs the scenario's controller over its uncertainty set, in order, calling
+/// `progress(fraction)`; stops with [`SimError::Cancelled`] when `cancel` is set.
+///
+/// # Errors
+/// [`ScenarioError`] naming the key when the scenario or the set is invalid (checked before
+/// any run), or the cancellation. A case whose run fails (diverges) is a failed case, not an
+/// error.
+pub fn robustness(
+    scenario: &Scenario,
+    base: &Path,
+    cancel: Option<&AtomicBool>,
+    progress: &mut dyn FnMut(f64),
+) -> Result<RobustnessReport, ScenarioError> {
+    let u = uncertainty(scenario)?;
+    let set = cases(u)?;
+    let probe = scenario.build(base)?;
+    if probe.external.is_some() {
+        return Err(invalid(
+            "simulation.engine",
+            "robustness runs satrise's own simulator: use engine = \"rk4\"",
+        ));
+    }
+    // Every case's plant is checked before the first run.
+    let mut plants = Vec::with_capacity(set.len());
+    for case in &set {
+        let mut p = probe.plant.clone();
+        apply_case(u, case, &mut p)?;
+        plants.push(p);
+    }
+    let threshold = probe.options.metrics.saturation_threshold;
+    let total = set.len().max(1);
+    let mut out = Vec::with_capacity(set.len());
+    for (k, (case, plant)) in set.into_iter().zip(plants).enumerate() {
+        let mut built = scenario.build(base)?;
+        built.plant = plant;
+        built.options.monitor = false;
+        // The monitor compares model and plant; it is off for the set's runs.
+        // (Where issue #15's "model differs from plant: Assumption 4 fails" flag would be
+        // raised for every case whose plant differs from the model.)
+        let mut sink = MemorySink::default();
+        let mut case_progress = |f: f64| progress((k as f64 + f) / total as f64);
+        let run = built.run_into(
+            &mut sink,
+            &mut RunControl {
+                cancel,
+                ..RunControl::new(&mut case_progress)
+            },
+        );
+        let result = match run {
+            Ok(r) => {
+                let m = &r.metrics;
+                let worst = m.rms_e1_joint.iter().copied().fold(0.0, f64::max);
+                let ratio = m
+                    .max_u
+                    .iter()
+                    .zip(&m.limit)
+                    .map(|(u, l)| u / l)
+                    .fold(0.0, f64::max);
+                CaseResult {
+                    case,
+                    rms_e1: m.rms_e1,
+                    rms_e1_joint: m.rms_e1_joint.clone(),
+                    worst_joint_rms: worst,
+                    bound_share: m.saturation_share,
+                    max_torque_ratio: ratio,
+                    passed: worst <= u.tolerance && m.saturation_share <= u.max_bound_share,
+                    error: None,
+                }
+            }
+            Err(ScenarioError::Simulation(SimError::Cancelled { t })) => {
+                return Err(ScenarioError::Simulation(SimError::Cancelled { t }));
+            }
+            Err(e) => CaseResult {
+                case,
+                rms_e1: f64::NAN,
+                rms_e1_joint: Vec::new(),
+                worst_joint_rms: f64::INFINITY,
+                bound_share: f64::NAN,
+                max_torque_ratio: f64::NAN,
+                passed: false,
+                error: Some(e.to_string()),
+            },
+        };
+        out.push(result);
+    }
+    progress(1.0);
+    Ok(report(u, threshold, out))
+}
+
+fn report(u: &UncertaintySpec, threshold: f64, cases: Vec<CaseResult>) -> RobustnessReport {
+    let worst = cases
+        .iter()
+        .enumerate()
+        .fold(None::<(usize, f64)>, |acc, (i, c)| {
+            let w = if c.worst_joint_rms.is_nan() {
+                f64::INFINITY
+            } else {
+                c.worst_joint_rms
+            };
+            match acc {
+                Some((_, best)) if best >= w => acc,
+                _ => Some((i, w)),
+            }
+        })
+        .map_or(0, |(i, _)| i);
+    let tolerated_payload = u.payload.as_ref().and_then(|_| {
+        let mut values: Vec<f64> = cases.iter().filter_map(|c| c.case.payload_mass).collect();
+        values.sort_by(f64::total_cmp);
+        values.dedup();
+        let passes = |v: f64| {
+            cases
+                .iter()
+                .filter(|c| c.case.payload_mass == Some(v))
+                .all(|c| c.passed)
+        };
+        values.iter().take_while(|v| passes(**v)).last().copied()
+    });
+    let tolerated_scale = u.inertia_scale.and_then(|_| {
+        let mut values: Vec<f64> = cases.iter().filter_map(|c| c.case.inertia_scale).collect();
+        values.sort_by(f64::total_cmp);
+        values.dedup();
+        let passes = |v: f64| {
+            cases
+                .iter()
+                .filter(|c| c.case.inertia_scale == Some(v))
+                .all(|c| c.passed)
+        };
+        let start = (0..values.len()).min_by(|&a, &b| {
+            let d = |i: usize| values.get(i).map_or(f64::INFINITY, |v| (v - 1.0).abs());
+            d(a).total_cmp(&d(b))
+        })?;
+        if !passes(*values.get(start)?) {
+            return None;
+        }
+        let (mut lo, mut hi) = (start, start);
+        while lo > 0 && values.get(lo - 1).is_some_and(|v| passes(*v)) {
+            lo -= 1;
+        }
+        while values.get(hi + 1).is_some_and(|v| passes(*v)) {
+            hi += 1;
+        }
+        Some([*values.get(lo)?, *values.get(hi)?])
+    });
+    RobustnessReport {
+        tolerance: u.tolerance,
+        max_bound_share: u.max_bound_share,
+        saturation_threshold: threshold,
+        cases,
+        worst,
+        tolerated_payload,
+        tolerated_scale,
+    }
+}
+
+fn case_label(c: &Case) -> String {
+    let mut parts = Vec::new();
+    if let Some(m) = c.payload_mass {
+        parts.push(format!("payload {m:.3} kg"));
+    }
+    if let Some(s) = c.inertia_scale {
+        parts.push(format!("inertia x{s:.3}"));
+    }
+    for (l, s) in &c.link_scales {
+        parts.push(format!("{l} x{s:.3}"));
+    }
+    parts.join(", ")
+}
+
+/// The report as text: the verdict, the worst case and the tolerated range.
+pub fn summary(r: &RobustnessReport) -> String {
+    let mut s = String::new();
+    let passed = r.cases.iter().filter(|c| c.passed).count();
+    let _ = writeln!(
+        s,
+        "robustness: {passed} of {} cases pass (largest per-joint RMS e1 <= {:e} rad and time near the torque bound (>= {}%) <= {}%)",
+        r.cases.len(),
+        r.tolerance,
+        100.0 * r.saturation_threshold,
+        100.0 * r.max_bound_share
+    );
+    if let Some(w) = r.worst_case() {
+        let _ = writeln!(
+            s,
+            "worst case: {}: largest per-joint RMS e1 {:.3e} rad, RMS ||e1|| {:.3e} rad, time near the bound {:.2}%, max |u_i|/gamma1_i {:.3}{}",
+            case_label(&w.case),
+            w.worst_joint_rms,
+            w.rms_e1,
+            100.0 * w.bound_share,
+            w.max_torque_ratio,
+            w.error
+                .as_ref()
+                .map_or(String::new(), |e| format!(" ({e})"))
+        );
+    }
+    if r.cases.iter().any(|c| c.case.payload_mass.is_some()) {
+        let _ = writeln!(
+            s,
+            "tolerated payload: {}",
+            r.tolerated_payload
+                .map_or("none (the lightest case fails)".into(), |m| format!(
+                    "up to {m:.3} kg"
+                ))
+        );
+    }
+    if r.cases.iter().any(|c| c.case.inertia_scale.is_some()) {
+        let _ = writeln!(
+            s,
+            "tolerated inertia scale: {}",
+            r.tolerated_scale
+                .map_or("none".into(), |[a, b]| format!("{a:.3} to {b:.3}"))
+        );
+    }
+    let _ = writeln!(s, "verdict: {}", if r.all_pass() { "PASS" } else { "FAIL" });
+    s
+}
+
+/// The table as CSV, one row per case.
+pub fn table_csv(r: &RobustnessReport) -> String {
+    let mut s = String::from("case,payload_mass,inertia_scale");
+    let links: Vec<String> = r
+        .cases
+        .first()
+        .map(|c| c.case.link_scales.iter().map(|(l, _)| l.clone()).collect())
+        .unwrap_or_default();
+    let n = r
+        .cases
+        .iter()
+        .map(|c| c.rms_e1_joint.len())
+        .max()
+        .unwrap_or(0);
+    for l in &links {
+        let _ = write!(s, ",scale_{l}");
+    }
+    s.push_str(",rms_norm_e1,worst_joint_rms_e1");
+    for j in 0..n {
+        let _ = write!(s, ",rms_e1_{j}");
+    }
+    s.push_str(",bound_share,max_torque_ratio,passed,error\n");
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
+    for (k, c) in r.cases.iter().enumerate() {
+        let _ = write!(
+            s,
+            "{k},{},{}",
+            opt(c.case.payload_mass),
+            opt(c.case.inertia_scale)
+        );
+        for (_, v) in &c.case.link_scales {
+            let _ = write!(s, ",{v}");
+        }
+        let _ = write!(s, ",{},{}", c.rms_e1, c.worst_joint_rms);
+        for j in 0..n {
+            let _ = write!(s, ",{}", opt(c.rms_e1_joint.get(j).copied()));
+        }
+        let _ = writeln!(
+            s,
+            ",{},{},{},\"{}\"",
+            c.bound_share,
+            c.max_torque_ratio,
+            c.passed,
+            c.error.as_deref().unwrap_or("").replace('"', "'")
+        );
+    }
+    s
+}
+
+/// The plot: largest per-joint RMS e1 and time near the bound against the first uncertain
+/// parameter (payload mass, else the inertia scale, else the first link's scale), the
+/// thresholds dashed; cases sharing that value are drawn as the worst of them.
+///
+/// # Errors
+/// When the file cannot be written.
+pub fn write_plot(r: &RobustnessReport, path: &Path) -> std::io::Result<()> {
+    let (label, x): (String, Vec<f64>) = match r.cases.first().map(|c| &c.case) {
+        Some(c) if c.payload_mass.is_some() => (
+            "payload mass (kg)".into(),
+            r.cases
+                .iter()
+                .map(|c| c.case.payload_mass.unwrap_or(f64::NAN))
+                .collect(),
+        ),
+        Some(c) if c.inertia_scale.is_some() => (
+            "inertia scale".into(),
+            r.cases
+                .iter()
+                .map(|c| c.case.inertia_scale.unwrap_or(f64::NAN))
+                .collect(),
+        ),
+        Some(c) if !c.link_scales.is_empty() => (
+            format!(
+                "inertia scale of {}",
+                c.link_scales.first().map_or("", |l| l.0.as_str())
+            ),
+            r.cases
+                .iter()
+                .map(|c| c.case.link_scales.first().map_or(f64::NAN, |l| l.1))
+                .collect(),
+        ),
+        _ => ("case".into(), Vec::new()),
+    };
+    let mut points: Vec<(f64, f64, f64)> = Vec::new();
+    for (xi, c) in x.iter().zip(&r.cases) {
+        let (e, b) = (c.worst_joint_rms, c.bound_share);
+        match points.iter_mut().find(|p| p.0.total_cmp(xi).is_eq()) {
+            Some(p) => {
+                p.1 = p.1.max(e);
+                p.2 = p.2.max(b);
+            }
+            None => points.push((*xi, e, b)),
+        }
+    }
+    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let xs: Vec<f64> = points.iter().map(|p| p.0).collect();
+    let es: Vec<f64> = points.iter().map(|p| p.1).collect();
+    let bs: Vec<f64> = points.iter().map(|p| 100.0 * p.2).collect();
+    Figure::new("Robustness over the uncertainty set")
+        .xlabel(label)
+        .subplot("largest per-joint RMS e1 (rad)")
+        .line("worst case at this value", &xs, &es)
+        .hline("tolerance", r.tolerance)
+        .subplot("time near the torque bound (%)")
+        .line("worst case at this value", &xs, &bs)
+        .hline("largest share that passes", 100.0 * r.max_bound_share)
+        .write_svg(path)
+}
+
+/// What [`design`] chose.
+#[derive(Debug, Clone)]
+pub struct Design {
+    /// The candidates tried, in order, with their reports: a description and the report.
+    pub tried: Vec<(String, RobustnessReport)>,
+    /// The scenario with the chosen model (`None`: no candidate passes).
+    pub scenario: Option<Scenario>,
+    /// The chosen candidate's description.
+    pub chosen: Option<String>,
+    /// Why no candidate passes, when none does.
+    pub impossible: Option<String>,
+}
+
+/// The model candidates: nominal, upper (the heaviest payload and the largest inertia scale
+/// of the set in the model), and the nominal model's `M` scaled by 1.5, 2, 3 and 4.
+fn candidates(scenario: &Scenario) -> Vec<(String, Scenario)> {
+    let mut out = vec![("nominal model".to_string(), scenario.clone())];
+    if let Some(u) = &scenario.uncertainty {
+        let mut upper = scenario.clone();
+        if let Some(p) = &u.payload {
+            upper.payloads.push(PayloadSpec {
+                link: p.link.clone(),
+                mass: p.mass[1],
+                com: p.com,
+                inertia: p.inertia,
+                on: PayloadTarget::Model,
+            });
+        }
+        if let Some([_, hi]) = u.inertia_scale {
+            upper.model.inertia_scale *= hi;
+        }
+        out.push((
+            "upper model (heaviest payload, largest scale)".to_string(),
+            upper,
+        ));
+    }
+    for s in [1.5, 2.0, 3.0, 4.0] {
+        let mut c = scenario.clone();
+        c.model.inertia_scale *= s;
+        out.push((format!("model M scaled by {s}"), c));
+    }
+    out
+}
+
+/// Picks the controller's model so that the whole uncertainty set passes, verified by
+/// [`robustness`]: the first of nominal, upper and scaled (1.5, 2, 3, 4) that passes. When
+/// none does and some case needs more than its torque bound along the desired trajectory,
+/// says so ([`Design::impossible`]).
+///
+/// # Errors
+/// As [`robustness`].
+pub fn design(
+    scenario: &Scenario,
+    base: &Path,
+    cancel: Option<&AtomicBool>,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Design, ScenarioError> {
+    let list = candidates(scenario);
+    let total = list.len();
+    let mut tried = Vec::new();
+    for (k, (name, candidate)) in list.into_iter().enumerate() {
+        let mut p = |f: f64| progress((k as f64 + f) / total as f64);
+        let r = robustness(&candidate, base, cancel, &mut p)?;
+        let pass = r.all_pass();
+        tried.push((name.clone(), r));
+        if pass {
+            return Ok(Design {
+                tried,
+                scenario: Some(candidate),
+                chosen: Some(name),
+                impossible: None,
+            });
+        }
+    }
+    let need = required_torque_ratio(scenario, base)?;
+    let impossible = Some(if need > 1.0 {
+        format!(
+            "impossible with these torque limits: a case of the set needs {:.0}% of gamma1 along the desired trajectory",
+            100.0 * need
+        )
+    } else {
+        format!(
+            "no candidate model passes, although the set needs at most {:.0}% of gamma1 along the desired trajectory: try other gains (satrise gains) or a looser tolerance",
+            100.0 * need
+        )
+    });
+    Ok(Design {
+        tried,
+        scenario: None,
+        chosen: None,
+        impossible,
+    })
+}
+
+/// The largest `|tau_i| / gamma1_i` over the set's plants and 1,000 points of the desired
+/// trajectory, `tau` the inverse dynamics.
+fn required_torque_ratio(scenario: &Scenario, base: &Path) -> Result<f64, ScenarioError> {
+    use crate::plant::Plant as _;
+    use crate::trajectory::{Trajectory as _, TrajectorySample};
+    let u = uncertainty(scenario)?;
+    let built = scenario.build(base)?;
+    let limit = built
+        .controller
+        .satrise()
+        .map(|c| c.gains().gamma1().clone())
+        .ok_or_else(|| invalid("controller.kind", "the designer needs a satrise controller"))?;
+    let n = built.plant.dof();
+    let mut sample = TrajectorySample::new(n);
+    let mut worst = 0.0f64;
+    for case in cases(u)? {
+        let mut plant = built.plant.clone();
+        apply_case(u, &case, &mut plant)?;
+        let mut ws = plant.workspace();
+        let mut tau = nalgebra::DVector::zeros(n);
+        for k in 0..=1000 {
+            let t = built.options.duration * f64::from(k) / 1000.0;
+            built.trajectory.eval(t, &mut sample);
+            plant.inverse_dynamics(&mut ws, &sample.q, &sample.qd, &sample.qdd, &mut tau);
+            for (x, l) in tau.iter().zip(limit.iter()) {
+                worst = worst.max(x.abs() / l);
+            }
+        }
+    }
+    Ok(worst)
+}
+
+/// The scenario file at `path` without needing a `[controller]` table: a placeholder
+/// satrise controller stands in when there is none (for `satrise gains --effort-limits`,
+/// which takes gamma1 from the URDF and designs the gains itself).
+///
+/// # Errors
+/// [`ScenarioError::Io`] or [`ScenarioError::Parse`].
+pub fn without_controller(path: &Path) -> Result<Scenario, ScenarioError> {
+    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let mut table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| ScenarioError::Parse(e.to_string()))?;
+    if !table.contains_key("controller") {
+        let placeholder: toml::Table =
+            "alpha1 = 1.0\nalpha2 = 1.0\nalpha3 = 1.0\ngamma1 = 1.0\ngamma2 = 1.0\nbeta = 1.0\n"
+                .parse()
+                .map_err(|e: toml::de::Error| ScenarioError::Parse(e.to_string()))?;
+        table.insert("controller".into(), toml::Value::Table(placeholder));
+    }
+    toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| ScenarioError::Parse(e.to_string()))
+}
