@@ -318,3 +318,42 @@ fn gains_with_effort_limits_need_no_controller_table() {
     assert!(err.contains("missing field `controller`"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_cli_design_option_says_when_no_model_passes() {
+    let dir = std::env::temp_dir().join(format!("satrise-h19-design-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("arm.toml");
+    std::fs::write(
+        &path,
+        format!("{ARM}{CONTROLLER}[uncertainty]\ninertia_scale = [0.5, 1.0]\npoints = 2\ntolerance = 1e-12\n"),
+    )
+    .unwrap();
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let code = satrise_sim::cli::main_with(
+        [
+            "robustness".to_string(),
+            path.display().to_string(),
+            "--design".into(),
+            "--out".into(),
+            dir.join("out").display().to_string(),
+        ],
+        &mut out,
+        &mut err,
+    );
+    let (out, err) = (
+        String::from_utf8(out).unwrap(),
+        String::from_utf8(err).unwrap(),
+    );
+    assert_eq!(code, 1, "{out}{err}");
+    for line in [
+        "nominal model: 0 of 2 cases pass",
+        "upper model (heaviest payload, largest scale): 0 of 2 cases pass",
+        "model M scaled by 4: 0 of 2 cases pass",
+        "no candidate model passes, although the set needs at most",
+    ] {
+        assert!(out.contains(line), "{line}\n{out}");
+    }
+    assert!(!dir.join("out/designed.toml").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
