@@ -18,6 +18,7 @@ pub mod errors;
 pub mod gains;
 pub mod interrupt;
 pub mod plants;
+pub mod robustness;
 pub mod scenario;
 pub mod simulate;
 pub mod tune;
@@ -49,5 +50,6 @@ fn _satrise(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tune::tune, m)?)?;
     m.add_class::<compare::Comparison>()?;
     m.add_function(wrap_pyfunction!(compare::compare_controllers, m)?)?;
+    m.add_function(wrap_pyfunction!(robustness::robustness, m)?)?;
     Ok(())
 }

@@ -55,6 +55,7 @@ from satrise._satrise import (
     compare,
     design_gains,
     lyapunov_origin_rate,
+    robustness,
     tune,
 )
 from satrise._satrise import simulate as _native_simulate
@@ -90,6 +91,7 @@ __all__ = [
     "design_gains",
     "lyapunov_origin_rate",
     "plot",
+    "robustness",
     "simulate",
     "sweep",
     "tune",

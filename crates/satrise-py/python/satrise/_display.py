@@ -44,7 +44,8 @@ def _rows(result: SimResult) -> list[tuple[str, str]]:
     m = result.metrics
     rows = [
         ("samples", f"{len(result)} over {result.duration:g} s, {result.dof} joints"),
-        (f"RMS |e1| from t = {m['window_start']:.2f} s (rad)", f"{m['rms_e1']:.3e}"),
+        (f"RMS ||e1|| from t = {m['window_start']:.2f} s (rad)", f"{m['rms_e1']:.3e}"),
+        ("  RMS e1_i per joint (rad)", " / ".join(f"{x:.3e}" for x in m["rms_e1_joint"])),
         ("max |e1_i| in that window (rad)", f"{m['max_e1']:.3e}"),
         ("max |e1_i| over the run (rad)", f"{m['max_e1_overall']:.3e}"),
     ]

@@ -42,6 +42,7 @@ __all__ = [
     "tune",
     "Comparison",
     "compare",
+    "robustness",
 ]
 __version__: str
 
@@ -366,6 +367,9 @@ _Progress = Union[bool, None, Callable[[int, int], Any], Any]
 def compare(
     scenario: _Scenario = None, *, progress: _Progress = None, **overrides: Any
 ) -> Comparison: ...
+def robustness(
+    scenario: _Scenario = None, *, design: bool = False, progress: _Progress = None, **overrides: Any
+) -> dict[str, Any]: ...
 def simulate(
     scenario: _Scenario = None, *, progress: _Progress = None, **overrides: Any
 ) -> SimResult: ...
