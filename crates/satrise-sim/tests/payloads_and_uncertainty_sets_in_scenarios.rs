@@ -357,3 +357,21 @@ fn the_cli_design_option_says_when_no_model_passes() {
     assert!(!dir.join("out/designed.toml").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_designer_says_when_the_torque_limits_make_it_impossible() {
+    // 1 N m per joint cannot hold the arm up against gravity along the trajectory.
+    let s = Scenario::from_toml(&format!(
+        "{ARM}{}[uncertainty]\ninertia_scale = [1.0, 1.0]\npoints = 1\ntolerance = 1e-3\n",
+        CONTROLLER.replace("gamma1 = [90.0, 80.0, 70.0]", "gamma1 = [1.0, 1.0, 1.0]")
+    ))
+    .unwrap();
+    let d = satrise_sim::robustness::design(&s, here(), None, &mut |_| {}).unwrap();
+    assert!(d.scenario.is_none() && d.chosen.is_none());
+    assert_eq!(d.tried.len(), 6);
+    let why = d.impossible.unwrap();
+    assert!(
+        why.starts_with("impossible with these torque limits: a case of the set needs"),
+        "{why}"
+    );
+}
