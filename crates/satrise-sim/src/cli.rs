@@ -48,13 +48,25 @@ pub enum Command {
         print_default: bool,
     },
     /// Run the scenario's controller and its `[[baselines]]` on the same scenario; print a
-    /// table of measured metrics, write `compare.md`, `compare.csv` and `compare.svg`.
+    /// table of measured metrics, write `compare.md`, `compare.csv` and `compare.svg`. With
+    /// `--tune BUDGET`, every controller is first tuned with the same budget, cost and seed
+    /// (as `satrise tune`), the tuned gains are printed and written to `compare.md` and
+    /// `tuned.toml`, and the tuned controllers are compared.
     Compare {
         /// A scenario TOML file (default: the embedded default scenario).
         scenario: Option<PathBuf>,
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Tune every controller first with this many simulations each (at least 3).
+        #[arg(long, value_name = "BUDGET")]
+        tune: Option<usize>,
+        /// With --tune: weight of the torque smoothness term of the cost (rad s).
+        #[arg(long, default_value_t = 1e-6, requires = "tune")]
+        weight: f64,
+        /// With --tune: the optimiser's seed (the same for every controller).
+        #[arg(long, default_value_t = 1, requires = "tune")]
+        seed: u64,
     },
     /// Check the paper's conditions (23)-(26) for given gains, or design gains.
     Gains(GainsArgs),
@@ -207,11 +219,22 @@ pub fn main_with_cancel<I: IntoIterator<Item = String>>(
             }
             run(scenario.as_deref(), &dir, format, out, err, cancel)
         }
-        Command::Compare { scenario, out: dir } => {
-            compare_cmd(scenario.as_deref(), &dir, out, cancel)
+        Command::Compare {
+            scenario,
+            out: dir,
+            tune,
+            weight,
+            seed,
+        } => {
+            let tune = tune.map(|budget| crate::compare_tune::CompareTuneSpec {
+                budget,
+                weight,
+                seed,
+            });
+            compare_cmd(scenario.as_deref(), &dir, tune.as_ref(), out, cancel)
         }
         Command::Gains(a) => gains(&a, out),
-        Command::Tune(a) => tune_cmd(&a, out),
+        Command::Tune(a) => tune_cmd(&a, out, cancel),
     };
     match result {
         Ok(()) => 0,
@@ -266,46 +289,93 @@ fn load(path: Option<&Path>) -> Result<(Scenario, PathBuf, String), String> {
 fn compare_cmd(
     path: Option<&Path>,
     dir: &Path,
+    tune: Option<&crate::compare_tune::CompareTuneSpec>,
     out: &mut dyn Write,
     cancel: Option<&AtomicBool>,
 ) -> Result<(), String> {
     let (scenario, base, name) = load(path)?;
+    // Checked before any tuning, so that a bad scenario costs no run.
     let builds = crate::compare::build_all(&scenario, &base).map_err(|e| e.to_string())?;
     // The output is opened before the runs, so that a bad --out costs no run.
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let md = dir.join("compare.md");
     let mut md_file = create_file(&md)?;
+    let (builds, tuned) = match tune {
+        None => (builds, None),
+        Some(spec) => {
+            let (value, _, _) = load_value(path)?;
+            let t = tune_all_with_progress(&value, spec, &base, cancel)?;
+            let tuned_path = dir.join("tuned.toml");
+            let text = toml::to_string(&t.scenario).map_err(|e| e.to_string())?;
+            std::fs::write(&tuned_path, text)
+                .map_err(|e| format!("cannot write {}: {e}", tuned_path.display()))?;
+            let tuned_scenario: Scenario = t
+                .scenario
+                .clone()
+                .try_into()
+                .map_err(|e: toml::de::Error| format!("the tuned scenario: {}", e.message()))?;
+            let builds =
+                crate::compare::build_all(&tuned_scenario, &base).map_err(|e| e.to_string())?;
+            (builds, Some((t, tuned_path)))
+        }
+    };
     let rows =
         crate::compare::run_all_with(builds, cancel, &mut |_| {}).map_err(|e| e.to_string())?;
-    let table = crate::compare::table(&rows);
+    let mut table = crate::compare::table(&rows);
+    if let (Some((t, _)), Some(spec)) = (&tuned, tune) {
+        let names: Vec<String> = rows.iter().map(|r| r.name.clone()).collect();
+        table = format!(
+            "{table}\n{}",
+            crate::compare_tune::tuned_table(t, spec, &names)
+        );
+    }
     write!(md_file, "Scenario: {name}\n\n{table}")
         .and_then(|()| md_file.flush())
         .map_err(|e| format!("cannot write {}: {e}", md.display()))?;
+    let csv = dir.join("compare.csv");
+    std::fs::write(&csv, crate::compare::csv(&rows))
+        .map_err(|e| format!("cannot write {}: {e}", csv.display()))?;
     let svg = dir.join("compare.svg");
     crate::compare::write_overlay(&rows, &svg)
         .map_err(|e| format!("cannot write {}: {e}", svg.display()))?;
     let _ = writeln!(out, "scenario: {name}\n\n{table}");
-    let _ = writeln!(out, "wrote {}\nwrote {}", md.display(), svg.display());
+    let _ = writeln!(
+        out,
+        "wrote {}\nwrote {}\nwrote {}",
+        md.display(),
+        csv.display(),
+        svg.display()
+    );
+    if let Some((_, p)) = &tuned {
+        let _ = writeln!(out, "wrote {}", p.display());
+    }
     Ok(())
 }
 
-/// Plots of a long run show at most this many samples (the CSV keeps every logged one).
-const PLOT_POINTS: usize = 20_000;
-
-fn create_file(path: &Path) -> Result<std::io::BufWriter<std::fs::File>, String> {
-    std::fs::File::create(path)
-        .map(|f| std::io::BufWriter::with_capacity(1 << 16, f))
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+/// [`crate::compare_tune::tune_all`] with the progress bar (simulations over all
+/// controllers).
+fn tune_all_with_progress(
+    value: &toml::Value,
+    spec: &crate::compare_tune::CompareTuneSpec,
+    base: &Path,
+    cancel: Option<&AtomicBool>,
+) -> Result<crate::compare_tune::TunedScenario, String> {
+    let total = crate::compare_tune::total_budget(value, spec).map_err(|e| e.to_string())?;
+    let bar = std::sync::Mutex::new(progress_bar());
+    let report = |done: usize| {
+        if let Ok(mut b) = bar.lock() {
+            b(done as f64 / total.max(1) as f64);
+        }
+    };
+    let r = crate::compare_tune::tune_all(value, spec, base, cancel, &report);
+    report(total);
+    r.map_err(|e| e.to_string())
 }
 
-/// `satrise tune` ([`crate::tune`]).
-fn tune_cmd(a: &TuneArgs, out: &mut dyn Write) -> Result<(), String> {
-    let params = a
-        .params
-        .iter()
-        .map(|p| crate::tune::TuneParam::parse(p))
-        .collect::<Result<Vec<_>, _>>()?;
-    let (text, base, name) = match &a.scenario {
+/// A scenario file's (or the default scenario's) TOML value, the directory its paths are
+/// relative to, and its name.
+fn load_value(path: Option<&Path>) -> Result<(toml::Value, PathBuf, String), String> {
+    let (text, base, name) = match path {
         Some(p) => (
             std::fs::read_to_string(p)
                 .map_err(|e| format!("cannot read scenario {}: {e}", p.display()))?,
@@ -322,6 +392,26 @@ fn tune_cmd(a: &TuneArgs, out: &mut dyn Write) -> Result<(), String> {
         text.parse::<toml::Table>()
             .map_err(|e| format!("invalid scenario {name}: {e}"))?,
     );
+    Ok((value, base, name))
+}
+
+/// Plots of a long run show at most this many samples (the CSV keeps every logged one).
+const PLOT_POINTS: usize = 20_000;
+
+fn create_file(path: &Path) -> Result<std::io::BufWriter<std::fs::File>, String> {
+    std::fs::File::create(path)
+        .map(|f| std::io::BufWriter::with_capacity(1 << 16, f))
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// `satrise tune` ([`crate::tune`]).
+fn tune_cmd(a: &TuneArgs, out: &mut dyn Write, cancel: Option<&AtomicBool>) -> Result<(), String> {
+    let params = a
+        .params
+        .iter()
+        .map(|p| crate::tune::TuneParam::parse(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    let (value, base, name) = load_value(a.scenario.as_deref())?;
     std::fs::create_dir_all(&a.out)
         .map_err(|e| format!("cannot create {}: {e}", a.out.display()))?;
     let tuned_path = a.out.join("tuned.toml");
@@ -332,13 +422,28 @@ fn tune_cmd(a: &TuneArgs, out: &mut dyn Write) -> Result<(), String> {
         weight: a.weight,
         seed: a.seed,
     };
-    let r = crate::tune::tune(&value, &spec, &base).map_err(|e| e.to_string())?;
+    let bar = std::sync::Mutex::new(progress_bar());
+    let report = |done: usize| {
+        if let Ok(mut b) = bar.lock() {
+            b(done as f64 / a.budget.max(1) as f64);
+        }
+    };
+    let r = crate::tune::tune_with(&value, &spec, &base, cancel, &report);
+    report(a.budget);
+    let r = r.map_err(|e| e.to_string())?;
     let _ = writeln!(
         out,
         "scenario: {name}\ncost = rms_e1 + {} * mean(torque variation / limit)\n\
          initial cost {:.6e}, tuned {:.6e} after {} simulations (seed {})",
         a.weight, r.initial_cost, r.cost, r.evaluations, a.seed
     );
+    if r.rejected > 0 {
+        let _ = writeln!(
+            out,
+            "{} candidates rejected unsimulated: their gains fail (23)-(26) or the Hurwitz test",
+            r.rejected
+        );
+    }
     for (key, x) in &r.best {
         let _ = writeln!(out, "{key} = {x}");
     }
@@ -696,39 +801,11 @@ fn scenario_bounds(
     safety: f64,
     effort_limits: bool,
 ) -> Result<(Bounds<f64>, Option<DVector<f64>>), String> {
-    use crate::bounds::{estimate_m_lower, estimate_nd_bounds};
-    use crate::plant::Plant;
-    use crate::trajectory::{Trajectory, TrajectorySample};
     let scenario = Scenario::from_file(path).map_err(|e| e.to_string())?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let built = scenario.build(&base).map_err(|e| e.to_string())?;
-    let n = built.plant.dof();
-    let mut lower = &built.options.q0 - DVector::from_element(n, 1.0);
-    let mut upper = &built.options.q0 + DVector::from_element(n, 1.0);
-    let mut sample = TrajectorySample::new(n);
-    let duration = built.options.duration;
-    for k in 0..=1000 {
-        built
-            .trajectory
-            .eval(duration * f64::from(k) / 1000.0, &mut sample);
-        lower.zip_apply(&sample.q, |l, q| *l = l.min(q - 0.1));
-        upper.zip_apply(&sample.q, |u, q| *u = u.max(q + 0.1));
-    }
-    let m_lower = estimate_m_lower(&built.plant, &lower, &upper, 2000, 1)
+    let bounds = crate::admissible::scenario_bounds(&built, safety)
         .ok_or("cannot sample M(q) over the scenario's region")?;
-    let (z1, z2) = estimate_nd_bounds(
-        &built.plant,
-        &built.trajectory,
-        &built.disturbance,
-        duration,
-        1e-3,
-    );
-    let s = safety.max(1.0);
-    let bounds = Bounds {
-        m_lower: m_lower / s,
-        zeta_nd1: z1 * s,
-        zeta_nd2: z2 * s,
-    };
     let gamma1 = if effort_limits {
         let crate::any_plant::AnyPlant::Urdf(robot) = &built.plant else {
             return Err("--effort-limits needs a URDF plant".into());

@@ -248,3 +248,48 @@ pub fn write_overlay(rows: &[CompareRow], path: &Path) -> std::io::Result<()> {
     }
     fig.write_svg(path)
 }
+
+/// The comparison as CSV (`compare.csv`): one row per controller with the table's numbers
+/// unrounded (Rust's shortest round-trip form); per-joint columns `name_j` for joint `j`;
+/// an empty `settling_time` when the run never settles.
+pub fn csv(rows: &[CompareRow]) -> String {
+    let n = rows.first().map_or(0, |r| r.result.metrics.limit.len());
+    let mut s = String::from(
+        "controller,rms_e1,max_e1,overshoot,settling_time,max_cmd_over_limit,max_applied_over_limit,saturation_share,control_energy",
+    );
+    for name in ["torque_variation", "torque_rate_rms", "torque_high_share"] {
+        for j in 0..n {
+            let _ = write!(s, ",{name}_{j}");
+        }
+    }
+    s.push_str(",bound_violations\n");
+    for r in rows {
+        let m = &r.result.metrics;
+        let settle = r.settling_time.map_or_else(String::new, |t| t.to_string());
+        let _ = write!(
+            s,
+            "{},{},{},{},{},{},{},{},{}",
+            r.name,
+            m.rms_e1,
+            m.max_e1,
+            r.overshoot,
+            settle,
+            ratio(&m.max_u_commanded, &m.limit),
+            ratio(&m.max_u, &m.limit),
+            m.saturation_share,
+            m.control_energy
+        );
+        for v in [
+            &m.torque_variation,
+            &m.torque_rate_rms,
+            &m.torque_high_share,
+        ] {
+            for j in 0..n {
+                let x = v.get(j).map_or_else(String::new, ToString::to_string);
+                let _ = write!(s, ",{x}");
+            }
+        }
+        let _ = writeln!(s, ",{}", m.bound_violations);
+    }
+    s
+}

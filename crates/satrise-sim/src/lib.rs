@@ -21,12 +21,14 @@
 //!
 //! [`Budget`]: simulate::Budget
 
+pub mod admissible;
 pub mod any_plant;
 pub mod bounds;
 #[cfg(feature = "sdp")]
 pub mod certificate;
 pub mod cli;
 pub mod compare;
+pub mod compare_tune;
 pub mod controllers;
 pub mod dim_plant;
 pub mod disturbance;

@@ -8,10 +8,21 @@ use std::path::Path;
 use satrise_sim::scenario::DEFAULT_SCENARIO;
 use satrise_sim::tune::{TuneParam, TuneSpec, tune};
 
+/// The default scenario, shortened, with saturated RISE gains that pass (23)-(26) and the
+/// Hurwitz test (the default's fail it on joint 1, and tuning rejects such candidates, so
+/// the tuned cost could not be compared with theirs): alpha1 = 1, alpha3 = 100, gamma2 = 5.
 fn short_default() -> toml::Value {
     let text = DEFAULT_SCENARIO.replace("duration = 20.0", "duration = 4.0");
     assert_ne!(text, DEFAULT_SCENARIO);
-    toml::Value::Table(text.parse::<toml::Table>().unwrap())
+    let mut v = toml::Value::Table(text.parse::<toml::Table>().unwrap());
+    for (key, x) in [
+        ("controller.alpha1", 1.0),
+        ("controller.alpha3", 100.0),
+        ("controller.gamma2", 5.0),
+    ] {
+        satrise_sim::scenario::set_dotted(&mut v, key, Some(toml::Value::Float(x))).unwrap();
+    }
+    v
 }
 
 fn spec(seed: u64) -> TuneSpec {
@@ -30,6 +41,7 @@ fn spec(seed: u64) -> TuneSpec {
 fn a_small_budget_lowers_the_cost_and_a_seed_repeats_it() {
     let value = short_default();
     let a = tune(&value, &spec(7), Path::new(".")).unwrap();
+    assert!(a.initial_admissible);
     assert!(a.evaluations <= 13, "{}", a.evaluations);
     assert!(a.cost < a.initial_cost, "{} vs {}", a.cost, a.initial_cost);
     assert_eq!(a.best.len(), 2);
