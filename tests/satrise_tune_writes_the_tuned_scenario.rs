@@ -9,8 +9,13 @@ fn tune_prints_the_costs_and_writes_a_scenario_that_runs() {
     let dir = std::env::temp_dir().join(format!("satrise-tune-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let scenario = dir.join("short.toml");
-    let text =
-        satrise::sim::scenario::DEFAULT_SCENARIO.replace("duration = 20.0", "duration = 3.0");
+    // SatRISE gains that pass (23)-(26) and the Hurwitz test (the default's fail it on joint
+    // 1, and tuning beta alone cannot mend that).
+    let text = satrise::sim::scenario::DEFAULT_SCENARIO
+        .replace("duration = 20.0", "duration = 3.0")
+        .replace("alpha1 = 6.0", "alpha1 = 1.0")
+        .replace("alpha3 = 40.0", "alpha3 = 100.0")
+        .replace("gamma2 = 40.0", "gamma2 = 5.0");
     std::fs::write(&scenario, text).unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_satrise"))
         .args([

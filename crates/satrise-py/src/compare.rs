@@ -20,6 +20,8 @@ use crate::simulate::SimResult;
 pub struct Comparison {
     rows: Vec<CompareRow>,
     duration: f64,
+    /// With `tune=`: the tunings, and the tuned scenario as TOML text.
+    tuned: Option<(satrise_sim::compare_tune::TunedScenario, String)>,
 }
 
 impl Comparison {
@@ -62,6 +64,44 @@ impl Comparison {
                 Ok(d)
             })
             .collect()
+    }
+
+    /// With `compare(..., tune=BUDGET)`: one dict per controller, in the order of `names`,
+    /// with `name`, `table` (`controller` or `baselines.I`), `kind`, `best` (dotted key ->
+    /// tuned value), `initial_cost`, `cost`, `evaluations` and `rejected`; None otherwise.
+    #[getter]
+    fn tuned<'py>(&self, py: Python<'py>) -> PyResult<Option<Vec<Bound<'py, PyDict>>>> {
+        let Some((t, _)) = &self.tuned else {
+            return Ok(None);
+        };
+        t.tuned
+            .iter()
+            .zip(&self.rows)
+            .map(|(c, row)| {
+                let d = PyDict::new(py);
+                d.set_item("name", &row.name)?;
+                d.set_item("table", &c.table)?;
+                d.set_item("kind", &c.kind)?;
+                let best = PyDict::new(py);
+                for (k, x) in &c.result.best {
+                    best.set_item(k, x)?;
+                }
+                d.set_item("best", best)?;
+                d.set_item("initial_cost", c.result.initial_cost)?;
+                d.set_item("cost", c.result.cost)?;
+                d.set_item("evaluations", c.result.evaluations)?;
+                d.set_item("rejected", c.result.rejected)?;
+                Ok(d)
+            })
+            .collect::<PyResult<Vec<_>>>()
+            .map(Some)
+    }
+
+    /// With `tune=`: the scenario with every tuned gain written in, as TOML text (what
+    /// `satrise compare --tune` writes to `tuned.toml`); None otherwise.
+    #[getter]
+    fn tuned_toml(&self) -> Option<String> {
+        self.tuned.as_ref().map(|(_, text)| text.clone())
     }
 
     /// The run of controller `name` (see `names`).
@@ -129,7 +169,15 @@ impl Comparison {
 /// scenario : dict, str, os.PathLike or None
 ///     As `simulate` takes it (None: the default scenario).
 /// progress : None, True, callable or tqdm bar, optional
-///     As in `simulate`, in runs.
+///     As in `simulate`, in runs (and, with `tune`, first in tuning simulations).
+/// tune : int, optional
+///     Tune every controller first (as `satrise compare --tune`): CMA-ES with this budget
+///     of simulations per controller, the same cost and seed for all, each gain between a
+///     tenth and ten times its value; see `Comparison.tuned`.
+/// weight : float
+///     With `tune`: the smoothness weight of the cost (as for `tune`).
+/// seed : int
+///     With `tune`: the optimiser's seed.
 /// **overrides
 ///     Dotted-key overrides, as in `simulate`.
 ///
@@ -154,18 +202,47 @@ impl Comparison {
 /// (True, 6)
 #[pyfunction]
 #[allow(clippy::missing_errors_doc)] // numpydoc: the Raises section
-#[pyo3(name = "compare", signature = (scenario=None, *, progress=None, **overrides))]
+#[pyo3(name = "compare", signature = (scenario=None, *, progress=None, tune=None, weight=1e-6, seed=1, **overrides))]
+#[allow(clippy::too_many_arguments)]
 pub fn compare_controllers(
     py: Python<'_>,
     scenario: Option<&Bound<'_, PyAny>>,
     progress: Option<&Bound<'_, PyAny>>,
+    tune: Option<usize>,
+    weight: f64,
+    seed: u64,
     overrides: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Comparison> {
     let mut src = scenario::source(py, scenario)?;
     src.apply(py, overrides)?;
-    let builds = src.build_comparison(py)?;
+    let mut builds = src.build_comparison(py)?;
     let duration = builds.first().map_or(0.0, |b| b.options.duration);
     let progress = Progress::from_arg(progress, "compare")?;
+    let mut tuned = None;
+    if let Some(budget) = tune {
+        let spec = satrise_sim::compare_tune::CompareTuneSpec {
+            budget,
+            weight,
+            seed,
+        };
+        let total = satrise_sim::compare_tune::total_budget(&src.value, &spec)
+            .map_err(|e| errors::scenario(py, &e))?;
+        let (value, base) = (&src.value, &src.base);
+        let t = run_interruptible(py, &progress, total as u64, |shared| {
+            satrise_sim::compare_tune::tune_all(value, &spec, base, Some(&shared.cancel), &|d| {
+                shared.done.store(d as u64, Ordering::Relaxed);
+            })
+        })?
+        .map_err(|e| errors::scenario(py, &e))?;
+        let text = toml::to_string(&t.scenario)
+            .map_err(|e| errors::new_err(py, errors::Kind::Scenario, e.to_string()))?;
+        let tuned_src = scenario::Source {
+            value: t.scenario.clone(),
+            base: src.base.clone(),
+        };
+        builds = tuned_src.build_comparison(py)?;
+        tuned = Some((t, text));
+    }
     let total = builds.len() as u64;
     let rows = run_interruptible(py, &progress, total, |shared| {
         compare::run_all_with(builds, Some(&shared.cancel), &mut |done| {
@@ -173,5 +250,9 @@ pub fn compare_controllers(
         })
     })?
     .map_err(|e| errors::scenario(py, &e))?;
-    Ok(Comparison { rows, duration })
+    Ok(Comparison {
+        rows,
+        duration,
+        tuned,
+    })
 }

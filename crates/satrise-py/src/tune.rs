@@ -12,6 +12,9 @@ use crate::scenario;
 
 /// Tune gains on a scenario by CMA-ES with a fixed budget of simulations.
 ///
+/// Saturated RISE candidates whose gains fail the conditions (23)-(26) or the Hurwitz test
+/// are rejected unsimulated, so the tuned gains pass them (see `satrise tune`).
+///
 /// Parameters
 /// ----------
 /// scenario : dict, str, os.PathLike or None
@@ -34,20 +37,23 @@ use crate::scenario;
 /// Returns
 /// -------
 /// dict
-///     ``best`` (key -> value), ``cost``, ``initial_cost``, ``evaluations`` and
-///     ``scenario_toml`` (the tuned scenario as TOML text).
+///     ``best`` (key -> value), ``cost``, ``initial_cost``, ``evaluations``, ``rejected``
+///     (candidates refused unsimulated), ``initial_admissible`` and ``scenario_toml`` (the
+///     tuned scenario as TOML text).
 ///
 /// Raises
 /// ------
 /// ScenarioError
-///     A bad key, bound, budget or weight (naming it), or a scenario that does not run.
+///     A bad key, bound, budget or weight (naming it), a scenario that does not run, or
+///     no admissible saturated RISE gains found (naming ``controller``).
 /// KeyboardInterrupt
 ///     On Ctrl-C (no further simulation starts).
 ///
 /// Examples
 /// --------
 /// >>> r = satrise.tune(params={"controller.beta": (1, 60)}, budget=5,
-/// ...                  **{"simulation.duration": 1.0})
+/// ...                  **{"simulation.duration": 1.0, "controller.alpha1": 1.0,
+/// ...                     "controller.alpha3": 100.0, "controller.gamma2": 5.0})
 /// >>> r.get("evaluations") <= 5
 /// True
 #[pyfunction]
@@ -105,6 +111,8 @@ pub fn tune<'py>(
     out.set_item("cost", result.cost)?;
     out.set_item("initial_cost", result.initial_cost)?;
     out.set_item("evaluations", result.evaluations)?;
+    out.set_item("rejected", result.rejected)?;
+    out.set_item("initial_admissible", result.initial_admissible)?;
     let text = toml::to_string(&result.scenario)
         .map_err(|e| errors::new_err(py, errors::Kind::Scenario, e.to_string()))?;
     out.set_item("scenario_toml", text)?;

@@ -358,13 +358,23 @@ class Comparison:
     def table(self) -> str: ...
     def write_svg(self, path: Union[str, os.PathLike[str]]) -> None: ...
     def _repr_markdown_(self) -> str: ...
+    @property
+    def tuned(self) -> Optional[list[dict[str, Any]]]: ...
+    @property
+    def tuned_toml(self) -> Optional[str]: ...
 
 # progress: None, True (a line on stderr), a callable progress(done, total), or a tqdm-like
 # object with update(n) (its total is set when None).
 _Progress = Union[bool, None, Callable[[int, int], Any], Any]
 
 def compare(
-    scenario: _Scenario = None, *, progress: _Progress = None, **overrides: Any
+    scenario: _Scenario = None,
+    *,
+    progress: _Progress = None,
+    tune: Optional[int] = None,
+    weight: float = 1e-6,
+    seed: int = 1,
+    **overrides: Any,
 ) -> Comparison: ...
 def simulate(
     scenario: _Scenario = None, *, progress: _Progress = None, **overrides: Any
