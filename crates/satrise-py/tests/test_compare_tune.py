@@ -46,3 +46,21 @@ def test_compare_tune_names_bad_inputs() -> None:
         satrise.compare(tune=2, **SHORT)
     with pytest.raises(satrise.ScenarioError, match="tune.weight"):
         satrise.compare(tune=4, weight=-1.0, **SHORT)
+
+
+def test_dotted_keys_index_arrays_natively_and_in_distributed() -> None:
+    from satrise import distributed as sd
+
+    r = satrise.simulate(**SHORT, **{"baselines.2.kp.1": 50.0, "controller.gamma1.0": 25.0})
+    assert r.metrics["limit"][0] == 25.0
+    for bad, message in [
+        ("baselines.5.kp", "index 5 is out of range, baselines has 5 entries"),
+        ("baselines.x.kp", "is not an index"),
+    ]:
+        with pytest.raises(satrise.ScenarioError, match=message):
+            satrise.simulate(**SHORT, **{bad: 1.0})
+        with pytest.raises(satrise.ScenarioError, match=message):
+            sd.set_dotted(sd.default_scenario(), bad, 1.0)
+    sc = sd.default_scenario()
+    sd.set_dotted(sc, "baselines.2.kp.1", 50.0)
+    assert sc["baselines"][2]["kp"] == [400.0, 50.0]

@@ -177,24 +177,54 @@ def scenario_dict(scenario: Any) -> Optional[dict[str, Any]]:
     )
 
 
+def _index(key: str, array: str, part: str, n: int) -> int:
+    """``part`` of ``key`` as an index into the list ``array`` of ``n`` entries."""
+    if not part.isdigit():
+        raise ScenarioError(
+            f"cannot override {key}: {array} is an array, {json.dumps(part)} is not an index (0, 1, ...)"
+        )
+    j = int(part)
+    if j >= n:
+        entries = "entry" if n == 1 else "entries"
+        raise ScenarioError(
+            f"cannot override {key}: index {j} is out of range, {array} has {n} {entries}"
+        )
+    return j
+
+
 def set_dotted(value: dict[str, Any], key: str, new: Any) -> None:
     """Sets (or, for None, removes) the dotted ``key`` in ``value``, creating tables on the
-    way, as the native overrides do (``a.b`` and ``a__b`` are the same key)."""
+    way, as the native overrides do (``a.b`` and ``a__b`` are the same key; a part that
+    meets a list is an index into it, ``baselines.0.kp``)."""
     key = key.replace("__", ".")
     parts = key.split(".")
     if any(not p for p in parts):
         raise ScenarioError(f"override key {json.dumps(key)} is empty or has an empty part")
     cur: Any = value
     for i, part in enumerate(parts[:-1]):
-        if not isinstance(cur, dict):
-            raise ScenarioError(f"cannot override {key}: {'.'.join(parts[:i])} is not a table")
-        cur = cur.setdefault(part, {})
-    if not isinstance(cur, dict):
-        raise ScenarioError(f"cannot override {key}: {'.'.join(parts[:-1])} is not a table")
-    if new is None:
-        cur.pop(parts[-1], None)
+        if isinstance(cur, dict):
+            cur = cur.setdefault(part, {})
+        elif isinstance(cur, list):
+            cur = cur[_index(key, ".".join(parts[:i]), part, len(cur))]
+        else:
+            raise ScenarioError(
+                f"cannot override {key}: {'.'.join(parts[:i])} is not a table or an array"
+            )
+    array = ".".join(parts[:-1])
+    if isinstance(cur, list):
+        j = _index(key, array, parts[-1], len(cur))
+        if new is None:
+            raise ScenarioError(
+                f"cannot remove {key}: removing an array element would shift the later ones"
+            )
+        cur[j] = new
+    elif isinstance(cur, dict):
+        if new is None:
+            cur.pop(parts[-1], None)
+        else:
+            cur[parts[-1]] = new
     else:
-        cur[parts[-1]] = new
+        raise ScenarioError(f"cannot override {key}: {array} is not a table or an array")
 
 
 def _grid_axes(grid: Any) -> tuple[list[str], list[list[Any]]]:
