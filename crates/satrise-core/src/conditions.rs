@@ -160,7 +160,41 @@ where
     let gamma_a = frac * total;
     let gamma_b = total - gamma_a;
     let z2 = zeta * zeta;
-    let a3_rhs = half + g_max * g_max * z2 / four;
+    // Per joint (docs/lyapunov.md, "Per-joint conditions"): (25) is
+    // `alpha3_i > 1/2 + gamma1_i^2 zeta^2 / 4` and (26) `beta gamma1_i > zeta_Nd1 +
+    // zeta_Nd2 / alpha3_i` for every joint; each check reports the joint with the smallest
+    // margin. With one alpha3 that is the joint of gamma1_max for (25) and of gamma1_min for
+    // (26), the paper's conservative extremes.
+    let mut a3_check: Option<Check<T>> = None;
+    let mut beta_check: Option<Check<T>> = None;
+    for (&a3, &g1) in gains.alpha3().iter().zip(gains.gamma1().iter()) {
+        let a = Check {
+            condition: Condition::Alpha3,
+            lhs: a3,
+            rhs: half + g1 * g1 * z2 / four,
+        };
+        if a3_check.is_none_or(|c| a.margin() < c.margin()) {
+            a3_check = Some(a);
+        }
+        let b = Check {
+            condition: Condition::Beta,
+            lhs: gains.beta() * g1,
+            rhs: bounds.zeta_nd1 + bounds.zeta_nd2 / a3,
+        };
+        if beta_check.is_none_or(|c| b.margin() < c.margin()) {
+            beta_check = Some(b);
+        }
+    }
+    let a3_check = a3_check.unwrap_or(Check {
+        condition: Condition::Alpha3,
+        lhs: gains.alpha3_min(),
+        rhs: half + g_max * g_max * z2 / four,
+    });
+    let beta_check = beta_check.unwrap_or(Check {
+        condition: Condition::Beta,
+        lhs: gains.beta() * g_min,
+        rhs: bounds.zeta_nd1 + bounds.zeta_nd2 / gains.alpha3_min(),
+    });
     let checks = [
         Check {
             condition: Condition::Alpha1,
@@ -172,26 +206,18 @@ where
             lhs: gains.alpha2(),
             rhs: T::zero(),
         },
-        Check {
-            condition: Condition::Alpha3,
-            lhs: gains.alpha3(),
-            rhs: a3_rhs,
-        },
+        a3_check,
         Check {
             condition: Condition::Gamma2,
             lhs: gains.gamma2(),
             rhs: T::one() / z2,
         },
-        Check {
-            condition: Condition::Beta,
-            lhs: gains.beta() * g_min,
-            rhs: bounds.zeta_nd1 + bounds.zeta_nd2 / gains.alpha3(),
-        },
+        beta_check,
     ];
     let two = T::one() + T::one();
     let lambda = (gains.alpha1() - half)
-        .min(two * gains.alpha2() + gains.alpha3())
-        .min(gains.alpha3() - a3_rhs)
+        .min(two * gains.alpha2() + gains.alpha3_min())
+        .min(a3_check.margin())
         .min(gains.gamma2() - T::one() / z2)
         .min(gamma_a);
     Ok(ConditionReport {
@@ -211,20 +237,20 @@ fn worst_hurwitz<T: RealField + Copy, D: Dim>(gains: &Gains<T, D>) -> HurwitzChe
 where
     DefaultAllocator: Allocator<D>,
 {
-    let test = |joint, g1| {
+    let test = |joint, a3, g1| {
         hurwitz_check(
             joint,
             gains.alpha1(),
             gains.alpha2(),
-            gains.alpha3(),
+            a3,
             g1,
             gains.gamma2(),
         )
     };
-    let mut worst = test(0, gains.gamma1_min());
+    let mut worst = test(0, gains.alpha3_min(), gains.gamma1_min());
     let mut first = true;
-    for (joint, &g1) in gains.gamma1().iter().enumerate() {
-        let h = test(joint, g1);
+    for (joint, (&a3, &g1)) in gains.alpha3().iter().zip(gains.gamma1().iter()).enumerate() {
+        let h = test(joint, a3, g1);
         if first || h.relative_margin() < worst.relative_margin() {
             worst = h;
             first = false;

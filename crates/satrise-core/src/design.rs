@@ -28,7 +28,9 @@ pub struct DesignSpec<T> {
     /// Fixed alpha2, or `None` (chosen as 1, raised until every joint's linearisation passes
     /// the second Routh-Hurwitz inequality with the margin).
     pub alpha2: Option<T>,
-    /// Fixed alpha3, or `None` (chosen from (25)).
+    /// Fixed alpha3 (the same on every joint), or `None` (chosen for each joint from its own
+    /// gamma1 by (25) per joint, then raised for that joint's Routh-Hurwitz test when alpha2 is
+    /// fixed).
     pub alpha3: Option<T>,
     /// Fixed gamma2, or `None` (chosen from (25)).
     pub gamma2: Option<T>,
@@ -39,6 +41,10 @@ pub struct DesignSpec<T> {
     /// as the margin asks but no larger than the budget allows (still above (26)'s
     /// right-hand side), or [`GainError::RippleBudget`] when (26) alone exceeds the budget.
     pub ripple: Option<(T, T)>,
+    /// Whether a free alpha3 may differ between joints (default `true`); `false` chooses one
+    /// alpha3 for every joint, from `gamma1_max` (the paper's shared `a3`; the C ABI's gains
+    /// struct holds one alpha3).
+    pub per_joint_alpha3: bool,
 }
 
 impl<T: RealField + Copy> DesignSpec<T> {
@@ -57,6 +63,7 @@ impl<T: RealField + Copy> DesignSpec<T> {
             gamma2: None,
             beta: None,
             ripple: None,
+            per_joint_alpha3: true,
         }
     }
 }
@@ -115,25 +122,18 @@ where
     if a1 >= g_min { Err(err) } else { Ok(a1) }
 }
 
-/// The smallest `alpha2 + alpha3` for which the second Routh-Hurwitz inequality
+/// The smallest `alpha2 + alpha3_i` for which the second Routh-Hurwitz inequality
 /// `K (a1 + g2)(g1 - a1) > (g1 + g2)^2 (a1 g2 + 1)`, `K = g1 (a1 + a2 + a3 + g2)`, holds on
-/// every joint (`gamma1_i > alpha1` given), and the joint that needs it.
-fn hurwitz_sum<T: RealField + Copy, D: Dim>(gamma1: &OVector<T, D>, a1: T, g2: T) -> (T, usize)
+/// joint `i` (`gamma1_i > alpha1` given), one entry per joint.
+fn hurwitz_sums<T: RealField + Copy, D: Dim>(gamma1: &OVector<T, D>, a1: T, g2: T) -> OVector<T, D>
 where
     DefaultAllocator: Allocator<D>,
 {
     let one = T::one();
-    let mut need = T::zero();
-    let mut worst = 0;
-    for (i, &g1) in gamma1.iter().enumerate() {
+    gamma1.map(|g1| {
         let k_min = (g1 + g2) * (g1 + g2) * (a1 * g2 + one) / ((a1 + g2) * (g1 - a1));
-        let sum_min = k_min / g1 - a1 - g2;
-        if sum_min > need {
-            need = sum_min;
-            worst = i;
-        }
-    }
-    (need, worst)
+        (k_min / g1 - a1 - g2).max(T::zero())
+    })
 }
 
 fn opt<T: RealField + Copy>(v: Option<T>, param: Param) -> Result<Option<T>, GainError> {
@@ -151,8 +151,13 @@ fn opt<T: RealField + Copy>(v: Option<T>, param: Param) -> Result<Option<T>, Gai
 /// (23)-(26) do not make the loop locally stable, so the designer also makes every joint's
 /// linearisation Hurwitz ([`crate::hurwitz`]): `alpha1 < gamma1_i` for every joint, and
 /// `alpha2 + alpha3` at least `margin` times the smallest sum for which the second Routh-Hurwitz
-/// inequality holds on every joint (`K` grows with it, the right side does not). It raises
-/// `alpha2` when free, else `alpha3`.
+/// inequality holds on each joint (`K` grows with it, the right side does not). It raises
+/// `alpha2` when free, else the joint's `alpha3`.
+///
+/// A free `alpha3` is per joint (docs/lyapunov.md, "Per-joint conditions"):
+/// `alpha3_i = margin (1/2 + gamma1_i^2 zeta^2 / 4)`, so that a light joint keeps a small
+/// `alpha3_i` (a certificate needs `gamma1_i > alpha1 + alpha2 + alpha3_i`, see
+/// `satrise_sim::certificate`), and beta satisfies (26) on every joint.
 ///
 /// # Errors
 /// [`GainError::NonFinite`], [`GainError::OutOfRange`] or [`GainError::DimensionMismatch`]
@@ -237,26 +242,60 @@ where
     }
     let a1 = hurwitz_alpha1(&gamma1, fixed_a1, margin)?;
     let mut a2 = fixed_a2.unwrap_or(one);
-    let mut a3 = fixed_a3.unwrap_or_else(|| margin * (half + g_max * g_max * zeta2 / four));
+    // (25) per joint (docs/lyapunov.md, "Per-joint conditions"): a free alpha3 is chosen for
+    // each joint from its own gamma1_i; a fixed one is the same on every joint.
+    let mut a3 = match fixed_a3 {
+        Some(a3) => gamma1.map(|_| a3),
+        None if spec.per_joint_alpha3 => gamma1.map(|g1| margin * (half + g1 * g1 * zeta2 / four)),
+        None => gamma1.map(|_| margin * (half + g_max * g_max * zeta2 / four)),
+    };
     let g2 = fixed_g2.unwrap_or_else(|| margin / zeta2);
-    let (need, worst) = hurwitz_sum(&gamma1, a1, g2);
-    let target = margin * need;
-    if a2 + a3 < target {
-        match (fixed_a2, fixed_a3) {
-            (None, _) => a2 = target - a3,
-            (Some(_), None) => a3 = target - a2,
-            (Some(_), Some(_)) if a2 + a3 > need => {}
-            (Some(_), Some(_)) => {
-                return Err(GainError::NotHurwitz {
-                    joint: worst,
-                    condition: Condition::HurwitzRouth,
-                });
+    let need = hurwitz_sums(&gamma1, a1, g2);
+    match (fixed_a2, fixed_a3) {
+        // alpha2 free: raised (it is shared) until every joint has the margin.
+        (None, _) => {
+            for (&n, &x) in need.iter().zip(a3.iter()) {
+                a2 = a2.max(margin * n - x);
+            }
+        }
+        // alpha2 fixed, alpha3 free: each joint's alpha3 raised as that joint needs.
+        (Some(_), None) => {
+            a3.zip_apply(&need, |x, n| *x = x.max(margin * n - a2));
+            if !spec.per_joint_alpha3 {
+                let shared = a3.iter().copied().fold(T::zero(), T::max);
+                a3.fill(shared);
+            }
+        }
+        (Some(_), Some(_)) => {
+            for (joint, (&n, &x)) in need.iter().zip(a3.iter()).enumerate() {
+                if a2 + x <= n {
+                    return Err(GainError::NotHurwitz {
+                        joint,
+                        condition: Condition::HurwitzRouth,
+                    });
+                }
             }
         }
     }
-    let beta_rhs = spec.bounds.zeta_nd1 + spec.bounds.zeta_nd2 / a3;
-    let beta = choose_beta(spec, &gamma1, beta_rhs, g_min, fixed_beta)?;
-    let gains = Gains::new(a1, a2, a3, gamma1, g2, beta)?;
+    // (26) per joint: beta gamma1_i > zeta_Nd1 + zeta_Nd2 / alpha3_i; beta from the joint
+    // that needs the largest (with one alpha3, the joint of gamma1_min).
+    let mut beta_rhs =
+        spec.bounds.zeta_nd1 + spec.bounds.zeta_nd2 / a3.iter().copied().fold(g_max, T::min);
+    let mut beta_g1 = g_min;
+    for (first, (&x, &g)) in a3
+        .iter()
+        .zip(gamma1.iter())
+        .enumerate()
+        .map(|(i, p)| (i == 0, p))
+    {
+        let rhs = spec.bounds.zeta_nd1 + spec.bounds.zeta_nd2 / x;
+        if first || rhs / g > beta_rhs / beta_g1 {
+            beta_rhs = rhs;
+            beta_g1 = g;
+        }
+    }
+    let beta = choose_beta(spec, &gamma1, beta_rhs, beta_g1, fixed_beta)?;
+    let gains = Gains::new(a1, a2, a1, gamma1, g2, beta)?.with_alpha3(a3)?;
     let report = check_conditions(&gains, &spec.bounds, zeta, frac)?;
     if let Some(c) = report.checks.iter().find(|c| !c.holds()) {
         return Err(infeasible(c.condition));

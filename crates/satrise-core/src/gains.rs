@@ -19,7 +19,9 @@ where
 {
     alpha1: T,
     alpha2: T,
-    alpha3: T,
+    /// One alpha3 per joint (`A3 = diag(alpha3_i)` in (8); docs/lyapunov.md, "Per-joint
+    /// conditions"): the scalar constructors broadcast one value.
+    alpha3: OVector<T, D>,
     gamma1: OVector<T, D>,
     gamma2: T,
     beta: T,
@@ -97,6 +99,8 @@ where
         check_gains(&gamma1, gamma1.len(), Param::Gamma1)?;
         let gamma2 = check_gain(gamma2, Param::Gamma2)?;
         let beta = check_gain(beta, Param::Beta)?;
+        let alpha3 =
+            OVector::<T, D>::from_element_generic(gamma1.shape_generic().0, Const::<1>, alpha3);
         Ok(Self {
             alpha1,
             alpha2,
@@ -132,9 +136,41 @@ where
     pub fn alpha2(&self) -> T {
         self.alpha2
     }
-    /// alpha3 (8).
-    pub fn alpha3(&self) -> T {
+    /// alpha3 (8), one per joint (all equal when built from one number).
+    pub fn alpha3(&self) -> &OVector<T, D> {
+        &self.alpha3
+    }
+    /// Smallest entry of alpha3.
+    pub fn alpha3_min(&self) -> T {
         self.alpha3
+            .iter()
+            .copied()
+            .fold(T::max_value().unwrap_or(T::one()), T::min)
+    }
+    /// Largest entry of alpha3.
+    pub fn alpha3_max(&self) -> T {
+        self.alpha3.iter().copied().fold(T::zero(), T::max)
+    }
+
+    /// The same gains with one alpha3 per joint, `A3 = diag(alpha3_i)` in (8) and (15).
+    ///
+    /// # Errors
+    /// [`GainError::DimensionMismatch`] naming alpha3 when `alpha3` does not have one entry per
+    /// joint; [`GainError::NonFinite`] or [`GainError::OutOfRange`] naming alpha3 for an entry
+    /// that is not finite and `> 0`.
+    ///
+    /// # Example
+    /// ```
+    /// use satrise_core::{Gains, nalgebra::{DVector, Vector2}};
+    /// let g = Gains::new(2.0, 1.0, 20.0, Vector2::new(40.0, 10.0), 20.0, 1.0).unwrap();
+    /// let g = g.with_alpha3(Vector2::new(20.0, 3.0)).unwrap();
+    /// assert_eq!(g.alpha3()[1], 3.0);
+    /// let d = Gains::new(2.0, 1.0, 20.0, DVector::from_vec(vec![40.0, 10.0]), 20.0, 1.0).unwrap();
+    /// assert!(d.with_alpha3(DVector::from_vec(vec![1.0])).is_err());
+    /// ```
+    pub fn with_alpha3(self, alpha3: OVector<T, D>) -> Result<Self, GainError> {
+        check_gains(&alpha3, self.gamma1.len(), Param::Alpha3)?;
+        Ok(Self { alpha3, ..self })
     }
     /// gamma1, the per-joint torque bound (14).
     pub fn gamma1(&self) -> &OVector<T, D> {

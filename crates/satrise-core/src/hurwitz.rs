@@ -26,7 +26,8 @@
 //! them (for example `(a1, a2, a3, g1, g2) = (3, 0.1, 1, 1, 1)`).
 //!
 //! For a plant with several joints, a configuration-dependent `M`, or per-joint `gamma1`, the
-//! test is applied joint by joint with that joint's `gamma1`: an indication there, not a proof.
+//! test is applied joint by joint with that joint's `gamma1` and `alpha3`: an indication there,
+//! not a proof.
 
 use nalgebra::{Matrix4, RealField};
 

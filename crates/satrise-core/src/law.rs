@@ -297,14 +297,17 @@ where
 
     // The bracket x multiplied by M. Derived: x = a2 Tanh(e2) + (a3 + g2) e2 + a1 Sech2(e1) e2,
     // weighted by G1 before M and unweighted after. Printed: x = a2 Tanh(e2) + (a3 + g2) e2.
+    // alpha3 is per joint, `M A3 e2` with `A3 = diag(alpha3_i)` in (15) (docs/lyapunov.md,
+    // "Per-joint conditions"); one alpha3 broadcast gives the paper's `M a3 e2` exactly.
     let derived = law == Law::Derived;
-    for ((((x, &t2), &e2), &t1), &g) in out
+    for (((((x, &t2), &e2), &t1), &g), &a3) in out
         .scratch
         .iter_mut()
         .zip(out.tanh_e2.iter())
         .zip(out.e2.iter())
         .zip(out.tanh_e1.iter())
         .zip(g1.iter())
+        .zip(a3.iter())
     {
         let base = a2 * t2 + (a3 + g2) * e2;
         *x = if derived {

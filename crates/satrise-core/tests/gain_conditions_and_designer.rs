@@ -110,7 +110,9 @@ fn designer_satisfies_every_condition_with_the_margin() {
     // zeta = sqrt(2 / g_max) balances alpha3 and gamma2 near margin * g_max / 2.
     assert!((d.zeta - (2.0_f64 / 80.0).sqrt()).abs() < 1e-12);
     assert!((d.gains.gamma2() - 1.5 * 40.0).abs() < 1e-9);
-    assert!((d.gains.alpha3() - 1.5 * (0.5 + 40.0)).abs() < 1e-9);
+    // alpha3 per joint: the heaviest joint's is margin * (1/2 + g_max / 2).
+    assert!((d.gains.alpha3()[0] - 1.5 * (0.5 + 40.0)).abs() < 1e-9);
+    assert!(d.gains.alpha3()[2] < d.gains.alpha3()[1]);
     for c in &d.report.checks {
         if c.rhs > 0.0 {
             assert!(
@@ -130,7 +132,7 @@ fn designer_respects_fixed_gains_or_says_why_not() {
         ..DesignSpec::new(B)
     };
     let d = design_gains(limits, &spec).unwrap();
-    assert_eq!(d.gains.alpha3(), 20.0);
+    assert_eq!(d.gains.alpha3(), &Vector2::new(20.0, 20.0));
     assert!(d.report.all_hold());
     let spec = DesignSpec {
         alpha3: Some(20.0),
