@@ -25,12 +25,11 @@ pub struct DesignSpec<T> {
     /// lowered to `sqrt(gamma1_min / 2)` when that is not below `gamma1_min / margin`, since
     /// the linearisation is Hurwitz only if `gamma1 > alpha1`).
     pub alpha1: Option<T>,
-    /// Fixed alpha2, or `None` (chosen as 1, raised until every joint's linearisation passes
-    /// the second Routh-Hurwitz inequality with the margin).
+    /// Fixed alpha2, or `None` (chosen as 1; when alpha3 is fixed or shared, raised until every
+    /// joint's linearisation passes the second Routh-Hurwitz inequality with the margin).
     pub alpha2: Option<T>,
     /// Fixed alpha3 (the same on every joint), or `None` (chosen for each joint from its own
-    /// gamma1 by (25) per joint, then raised for that joint's Routh-Hurwitz test when alpha2 is
-    /// fixed).
+    /// gamma1 by (25) per joint, then raised for that joint's Routh-Hurwitz test).
     pub alpha3: Option<T>,
     /// Fixed gamma2, or `None` (chosen from (25)).
     pub gamma2: Option<T>,
@@ -152,7 +151,8 @@ fn opt<T: RealField + Copy>(v: Option<T>, param: Param) -> Result<Option<T>, Gai
 /// linearisation Hurwitz ([`crate::hurwitz`]): `alpha1 < gamma1_i` for every joint, and
 /// `alpha2 + alpha3` at least `margin` times the smallest sum for which the second Routh-Hurwitz
 /// inequality holds on each joint (`K` grows with it, the right side does not). It raises
-/// `alpha2` when free, else the joint's `alpha3`.
+/// each joint's own `alpha3` when alpha3 is free and per joint, else `alpha2` when free, else
+/// the shared `alpha3`.
 ///
 /// A free `alpha3` is per joint (docs/lyapunov.md, "Per-joint conditions"):
 /// `alpha3_i = margin (1/2 + gamma1_i^2 zeta^2 / 4)`, so that a light joint keeps a small
@@ -252,19 +252,25 @@ where
     let g2 = fixed_g2.unwrap_or_else(|| margin / zeta2);
     let need = hurwitz_sums(&gamma1, a1, g2);
     match (fixed_a2, fixed_a3) {
+        // alpha3 free per joint: each joint's alpha3 raised as that joint needs (raising the
+        // shared alpha2 instead would take every other joint further from a certificate,
+        // which needs gamma1_i > alpha1 + alpha2 + alpha3_i).
+        (_, None) if spec.per_joint_alpha3 => {
+            a3.zip_apply(&need, |x, n| *x = x.max(margin * n - a2));
+        }
         // alpha2 free: raised (it is shared) until every joint has the margin.
         (None, _) => {
             for (&n, &x) in need.iter().zip(a3.iter()) {
                 a2 = a2.max(margin * n - x);
             }
         }
-        // alpha2 fixed, alpha3 free: each joint's alpha3 raised as that joint needs.
+        // alpha2 fixed, one shared alpha3: raised as the neediest joint needs.
         (Some(_), None) => {
-            a3.zip_apply(&need, |x, n| *x = x.max(margin * n - a2));
-            if !spec.per_joint_alpha3 {
-                let shared = a3.iter().copied().fold(T::zero(), T::max);
-                a3.fill(shared);
-            }
+            let shared = need
+                .iter()
+                .zip(a3.iter())
+                .fold(T::zero(), |s, (&n, &x)| s.max(x.max(margin * n - a2)));
+            a3.fill(shared);
         }
         (Some(_), Some(_)) => {
             for (joint, (&n, &x)) in need.iter().zip(a3.iter()).enumerate() {

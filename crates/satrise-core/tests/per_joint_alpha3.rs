@@ -171,3 +171,25 @@ fn the_designer_chooses_alpha3_per_joint() {
         );
     }
 }
+
+#[test]
+fn a_free_per_joint_alpha3_takes_the_routh_hurwitz_raise_not_alpha2() {
+    // gamma1 = (30, 8) with the default zeta: the light joint needs a larger alpha2 + alpha3
+    // for Routh-Hurwitz; its own alpha3 is raised and alpha2 stays 1.
+    let spec = DesignSpec::new(Bounds {
+        m_lower: 0.1,
+        zeta_nd1: 1.0,
+        zeta_nd2: 4.0,
+    });
+    let d = design_gains(Vector2::new(30.0_f64, 8.0), &spec).unwrap();
+    assert_eq!(d.gains.alpha2(), 1.0);
+    assert!(d.report.all_hold_and_hurwitz());
+    let z2 = d.zeta * d.zeta;
+    let from_25 = 1.5 * (0.5 + 64.0 * z2 / 4.0);
+    let a3 = d.gains.alpha3()[1];
+    assert!(
+        a3 > 2.0 * from_25,
+        "raised for Routh-Hurwitz: {a3} vs {from_25}"
+    );
+    assert!(hurwitz_check(1, 2.0, 1.0, a3, 8.0, d.gains.gamma2()).relative_margin() > 0.0);
+}

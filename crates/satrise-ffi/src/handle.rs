@@ -229,7 +229,9 @@ fn c_gains<T: Real, const N: usize>(g: &Gains<T, Const<N>>) -> T::CGains {
     }
     T::make_gains(
         N,
-        [g.alpha1(), g.alpha2(), g.alpha3()],
+        // The C struct holds one alpha3; the gains the C ABI builds and designs have one
+        // (`per_joint_alpha3 = false` in `design`), so every entry equals this one.
+        [g.alpha1(), g.alpha2(), g.alpha3_max()],
         gamma1,
         g.gamma2(),
         g.beta(),
@@ -612,6 +614,8 @@ pub(crate) unsafe fn design<T: Real>(
     s.alpha1 = chosen(a1);
     s.alpha2 = chosen(a2);
     s.alpha3 = chosen(a3);
+    // The ABI's gains struct has one alpha3 field: the designer chooses one for every joint.
+    s.per_joint_alpha3 = false;
     s.gamma2 = chosen(g2);
     s.beta = chosen(beta);
     let result = with_dof!(n, N => {

@@ -384,11 +384,15 @@ fn designer_equals_the_rust_designer_and_reports_infeasible_specs() {
     // SAFETY: valid pointers, gamma1 of 2.
     let s = unsafe { satrise_f64_design(2, gamma1.as_ptr(), &spec, &raw mut out, &raw mut err) };
     assert_eq!(s, SatriseStatus::Ok);
-    let rust_spec = DesignSpec::new(Bounds {
-        m_lower: 0.15,
-        zeta_nd1: 20.0,
-        zeta_nd2: 60.0,
-    });
+    // The C gains struct holds one alpha3: the ABI's designer is the shared-alpha3 mode.
+    let rust_spec = DesignSpec {
+        per_joint_alpha3: false,
+        ..DesignSpec::new(Bounds {
+            m_lower: 0.15,
+            zeta_nd1: 20.0,
+            zeta_nd2: 60.0,
+        })
+    };
     let d = design_gains(Vector2::new(60.0, 15.0), &rust_spec).unwrap();
     let gg = &out.gains;
     assert_eq!(
@@ -398,7 +402,7 @@ fn designer_equals_the_rust_designer_and_reports_infeasible_specs() {
         [
             d.gains.alpha1(),
             d.gains.alpha2(),
-            d.gains.alpha3(),
+            d.gains.alpha3()[0],
             d.gains.gamma2(),
             d.gains.beta(),
             d.zeta

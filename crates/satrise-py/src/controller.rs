@@ -55,11 +55,12 @@ where
         let g = CoreGains::new(
             gains.alpha1(),
             gains.alpha2(),
-            gains.alpha3(),
+            gains.alpha3_min(),
             vector(gains.gamma1()),
             gains.gamma2(),
             gains.beta(),
-        )?;
+        )?
+        .with_alpha3(vector(gains.alpha3()))?;
         let zero = OVector::<f64, D>::zeros_generic(d, nalgebra::U1);
         let zeros = OMatrix::<f64, D, D>::zeros_generic(d, d);
         Ok(Self {

@@ -10,6 +10,7 @@
 //! +-- UrdfError(SatriseError)                  a URDF that cannot be loaded
 //! +-- SimulationError(SatriseError)            a run that diverged (.t, .signal)
 //! +-- FaultedError(SatriseError)               a controller latched in "faulted"
+//! +-- CertificateError(SatriseError)           no SDP certificate (or no `sdp` feature)
 //! ```
 //!
 //! The classes are created once, when the module is imported, with `type(...)`, because
@@ -46,10 +47,12 @@ pub enum Kind {
     Simulation,
     /// A controller latched in "faulted".
     Faulted,
+    /// No Lyapunov certificate, or an extension built without the `sdp` feature.
+    Certificate,
 }
 
 /// Name, docstring and whether the class also derives from `ValueError`.
-const SPECS: [(Kind, &str, &str, bool); 8] = [
+const SPECS: [(Kind, &str, &str, bool); 9] = [
     (
         Kind::Satrise,
         "SatriseError",
@@ -96,6 +99,12 @@ const SPECS: [(Kind, &str, &str, bool); 8] = [
         Kind::Faulted,
         "FaultedError",
         "The controller is latched in mode 'faulted' after an earlier error; call reset().",
+        false,
+    ),
+    (
+        Kind::Certificate,
+        "CertificateError",
+        "No RISE-type Lyapunov certificate (the message names the joint and why), or the extension was built without the `sdp` feature.",
         false,
     ),
 ];

@@ -80,8 +80,9 @@ fn gamma1_vector(
 #[pymethods]
 impl Gains {
     /// Gains with one torque bound per joint (`gamma1` a sequence), or one bound for `dof`
-    /// joints (`gamma1` a number). Raises `GainError` for a NaN, infinite, zero or negative
-    /// gain, `ShapeError` for a bad `gamma1` shape.
+    /// joints (`gamma1` a number). `alpha3` is one number or one per joint (`A3 =
+    /// diag(alpha3_i)` in (8)). Raises `GainError` for a NaN, infinite, zero or negative
+    /// gain, `ShapeError` for a bad `gamma1` or `alpha3` shape.
     #[new]
     #[pyo3(signature = (alpha1, alpha2, alpha3, gamma1, gamma2, beta, *, dof=None))]
     #[allow(clippy::too_many_arguments)]
@@ -95,18 +96,29 @@ impl Gains {
         beta: &Bound<'_, PyAny>,
         dof: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let (alpha1, alpha2, alpha3) = (
+        let (alpha1, alpha2) = (
             convert::real(alpha1, "alpha1")?,
             convert::real(alpha2, "alpha2")?,
-            convert::real(alpha3, "alpha3")?,
         );
+        // One number, or a sequence: one per joint (checked after gamma1 sets the joints).
+        let alpha3_one = if alpha3.extract::<f64>().is_ok() {
+            Some(convert::real(alpha3, "alpha3")?)
+        } else {
+            None
+        };
         let (gamma2, beta) = (
             convert::real(gamma2, "gamma2")?,
             convert::real(beta, "beta")?,
         );
         let dof = dof_arg(py, dof)?;
         let g1 = gamma1_vector(py, gamma1, dof)?;
-        CoreGains::new(alpha1, alpha2, alpha3, g1, gamma2, beta)
+        let alpha3 = match alpha3_one {
+            Some(x) => DVector::from_element(g1.len(), x),
+            None => convert::vector(py, alpha3, "alpha3", g1.len(), false)?,
+        };
+        let first = alpha3.iter().copied().fold(f64::INFINITY, f64::min);
+        CoreGains::new(alpha1, alpha2, first, g1, gamma2, beta)
+            .and_then(|g| g.with_alpha3(alpha3))
             .map(|inner| Self { inner })
             .map_err(|e| errors::gain(py, e))
     }
@@ -121,10 +133,16 @@ impl Gains {
     fn alpha2(&self) -> f64 {
         self.inner.alpha2()
     }
-    /// alpha3 (1/s), eq. (8).
+    /// alpha3 (1/s), eq. (8): a float when every joint has the same, else one per joint (a
+    /// NumPy array).
     #[getter]
-    fn alpha3(&self) -> f64 {
-        self.inner.alpha3()
+    fn alpha3<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let g = &self.inner;
+        if g.alpha3_min() == g.alpha3_max() {
+            Ok(g.alpha3_min().into_pyobject(py)?.into_any())
+        } else {
+            Ok(convert::to_array1(py, g.alpha3()).into_any())
+        }
     }
     /// The per-joint torque bounds gamma1 (N m), eq. (14).
     #[getter]
@@ -158,11 +176,25 @@ impl Gains {
             "Gains(alpha1={:?}, alpha2={:?}, alpha3={:?}, gamma1={}, gamma2={:?}, beta={:?})",
             g.alpha1(),
             g.alpha2(),
-            g.alpha3(),
+            Alpha3Text(g),
             list_text(g.gamma1().as_slice()),
             g.gamma2(),
             g.beta()
         )
+    }
+}
+
+/// alpha3 for `repr`: `{:?}` of the one number, or the list of the per-joint values.
+struct Alpha3Text<'a>(&'a CoreGains<f64, Dyn>);
+
+impl core::fmt::Debug for Alpha3Text<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let g = self.0;
+        if g.alpha3_min() == g.alpha3_max() {
+            write!(f, "{:?}", g.alpha3_min())
+        } else {
+            f.write_str(&list_text(g.alpha3().as_slice()))
+        }
     }
 }
 
@@ -543,7 +575,10 @@ impl Design {
 /// gamma_a_fraction : float, default 0.5
 ///     The split of (23).
 /// alpha1, alpha2, alpha3, gamma2, beta : float, optional
-///     Gains to keep fixed.
+///     Gains to keep fixed (a free alpha3 is chosen per joint).
+/// max_decay : bool, default False
+///     Maximise the certified decay rate (the smallest over the joints) of the SDP
+///     certificate (`satrise gains --max-decay`); needs the ``sdp`` feature.
 ///
 /// Returns
 /// -------
@@ -557,6 +592,9 @@ impl Design {
 ///     a joint's linearisation Hurwitz (the message names the joint and why).
 /// ShapeError
 ///     A bad `gamma1` shape.
+/// CertificateError
+///     ``max_decay`` and no candidate with a certificate on every joint, or an extension
+///     built without the ``sdp`` feature.
 ///
 /// Examples
 /// --------
@@ -568,11 +606,11 @@ impl Design {
 #[pyo3(
     signature = (
         gamma1, *, m_lower, zeta_nd1, zeta_nd2, zeta=None, margin=None, gamma_a_fraction=None,
-        alpha1=None, alpha2=None, alpha3=None, gamma2=None, beta=None
+        alpha1=None, alpha2=None, alpha3=None, gamma2=None, beta=None, max_decay=false
     ),
     text_signature = "(gamma1, *, m_lower, zeta_nd1, zeta_nd2, zeta=None, margin=1.5, \
                       gamma_a_fraction=0.5, alpha1=None, alpha2=None, alpha3=None, gamma2=None, \
-                      beta=None)"
+                      beta=None, max_decay=False)"
 )]
 #[allow(clippy::too_many_arguments)]
 pub fn design_gains(
@@ -589,6 +627,7 @@ pub fn design_gains(
     alpha3: Option<&Bound<'_, PyAny>>,
     gamma2: Option<&Bound<'_, PyAny>>,
     beta: Option<&Bound<'_, PyAny>>,
+    max_decay: bool,
 ) -> PyResult<Design> {
     let g1 = if gamma1.is_instance_of::<PyList>() || gamma1.hasattr("__len__")? {
         convert::any_vector(py, gamma1, "gamma1", false)?
@@ -606,11 +645,43 @@ pub fn design_gains(
         gamma2: convert::opt_real(gamma2, "gamma2")?,
         beta: convert::opt_real(beta, "beta")?,
         ripple: None,
+        per_joint_alpha3: true,
     };
-    let d = satrise_core::design_gains(g1, &spec).map_err(|e| errors::gain(py, e))?;
+    let d = satrise_core::design_gains(g1.clone(), &spec).map_err(|e| errors::gain(py, e))?;
+    let d = if max_decay {
+        max_decay_design(py, &g1, &spec)?
+    } else {
+        d
+    };
     Ok(Design {
         gains: Gains { inner: d.gains },
         zeta: d.zeta,
         report: ConditionReport { inner: d.report },
     })
+}
+
+/// `design_gains(..., max_decay=True)`: `satrise_sim::certificate::design_max_decay`.
+#[cfg(feature = "sdp")]
+fn max_decay_design(
+    py: Python<'_>,
+    g1: &DVector<f64>,
+    spec: &DesignSpec<f64>,
+) -> PyResult<satrise_core::Design<f64, Dyn>> {
+    satrise_sim::certificate::design_max_decay(g1, spec)
+        .map(|c| c.design)
+        .map_err(|e| errors::new_err(py, errors::Kind::Certificate, e))
+}
+
+/// Without the `sdp` feature there is no certificate to maximise.
+#[cfg(not(feature = "sdp"))]
+fn max_decay_design(
+    py: Python<'_>,
+    _: &DVector<f64>,
+    _: &DesignSpec<f64>,
+) -> PyResult<satrise_core::Design<f64, Dyn>> {
+    Err(errors::new_err(
+        py,
+        errors::Kind::Certificate,
+        crate::certificate::NO_SDP,
+    ))
 }

@@ -11,6 +11,7 @@
 //! simulator's own; a Python `Controller` can be stepped against any model).
 #![allow(clippy::needless_pass_by_value)] // pyo3 extracts arguments by value
 
+pub mod certificate;
 pub mod compare;
 pub mod controller;
 pub mod convert;
@@ -49,5 +50,7 @@ fn _satrise(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tune::tune, m)?)?;
     m.add_class::<compare::Comparison>()?;
     m.add_function(wrap_pyfunction!(compare::compare_controllers, m)?)?;
+    m.add_function(wrap_pyfunction!(certificate::certificate, m)?)?;
+    m.add_function(wrap_pyfunction!(certificate::has_sdp, m)?)?;
     Ok(())
 }

@@ -113,6 +113,58 @@ fn monitor_dict<'py>(py: Python<'py>, r: &MonitorReport) -> PyResult<Bound<'py, 
         r.conditions.map(|inner| ConditionReport { inner }),
     )?;
     d.set_item("consistent", r.consistent())?;
+    // The certificate's series (empty without one) and verdict (None without one), as in
+    // metrics.json and monitor.csv.
+    d.set_item("v_c", convert::slice_array(py, &r.v_c))?;
+    d.set_item("p_kappa", convert::slice_array(py, &r.p_kappa))?;
+    d.set_item(
+        "certificate",
+        r.certificate
+            .as_ref()
+            .map(|c| certificate_dict(py, c))
+            .transpose()?,
+    )?;
+    Ok(d)
+}
+
+/// The certificate's verdict: the keys of `metrics.json`'s `monitor.certificate`.
+fn certificate_dict<'py>(
+    py: Python<'py>,
+    c: &satrise_sim::monitor::CertificateVerdict,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let joints = PyList::empty(py);
+    for j in &c.joints {
+        match j {
+            Some(j) => {
+                let jd = PyDict::new(py);
+                let x: Vec<Vec<f64>> =
+                    j.x.row_iter()
+                        .map(|r| r.iter().copied().collect())
+                        .collect();
+                jd.set_item("x", x)?;
+                jd.set_item("inertia", j.inertia)?;
+                jd.set_item("scale", j.scale)?;
+                jd.set_item("level", j.level)?;
+                joints.append(jd)?;
+            }
+            None => joints.append(py.None())?,
+        }
+    }
+    d.set_item("formed", c.all_joints())?;
+    d.set_item("joints", joints)?;
+    d.set_item("exact", c.exact)?;
+    d.set_item("p_kappa_nonnegative", c.p_kappa_nonnegative)?;
+    d.set_item("p_kappa_min", c.p_kappa_min.0)?;
+    d.set_item("p_kappa_min_t", c.p_kappa_min.1)?;
+    d.set_item("v_increase_max", c.v_increase_max.0)?;
+    d.set_item("v_increase_max_t", c.v_increase_max.1)?;
+    d.set_item("v_increases", c.v_increases)?;
+    d.set_item("v_increases_clamped", c.v_increases_clamped)?;
+    d.set_item("first_v_increase", c.first_v_increase)?;
+    d.set_item("v_non_increasing", c.v_non_increasing)?;
+    d.set_item("level", c.level)?;
+    d.set_item("inside_from", c.inside_from)?;
     Ok(d)
 }
 
@@ -210,8 +262,10 @@ impl SimResult {
     /// p (P, eq. 29), nd_norm, nd_dot_norm; p_min, p_nonnegative, v_increases,
     /// v_non_increasing, v_increases_clamped, clamped_samples, the measured bounds m_lower,
     /// zeta_nd1, zeta_nd2, m_upper (largest eigenvalue of M seen), origin_rate (see
-    /// `lyapunov_origin_rate`), zeta, the `conditions` (a ConditionReport or None) and
-    /// `consistent`.
+    /// `lyapunov_origin_rate`), zeta, the `conditions` (a ConditionReport or None),
+    /// `consistent`, and the certificate's arrays v_c (V_c) and p_kappa (P_kappa), empty
+    /// without one, and `certificate` (a dict of its verdict, with `level` c* and
+    /// `inside_from` the certified-sublevel entry time, or None without one).
     #[getter]
     fn monitor<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         self.inner

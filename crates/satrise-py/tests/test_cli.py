@@ -53,7 +53,7 @@ def test_run_format_npy_loads_with_numpy_and_equals_simulate(tmp_path: Path) -> 
     log = np.load(tmp_path / "o" / "log.npy")
     mon = np.load(tmp_path / "o" / "monitor.npy")
     assert log.dtype.names[:3] == ("t", "q_0", "q_1")
-    assert mon.dtype.names == ("t", "v_l", "p", "nd_norm", "nd_dot_norm")
+    assert mon.dtype.names == ("t", "v_l", "p", "nd_norm", "nd_dot_norm", "v_c", "p_kappa")
     res = satrise.simulate(str(scenario))
     assert len(log) == len(res.t) == len(mon)
     assert np.array_equal(log["t"], res.t)

@@ -66,3 +66,37 @@ def test_design_gains_keeps_fixed_gains() -> None:
 def test_design_gains_infeasible() -> None:
     with pytest.raises(satrise.GainError, match=r"no gains satisfy alpha3 > 1/2"):
         satrise.design_gains([30.0], m_lower=0.1, zeta_nd1=1.0, zeta_nd2=1.0, alpha3=0.4)
+
+
+def test_per_joint_alpha3() -> None:
+    g = satrise.Gains(0.8, 0.1, [20.0, 3.0], [30.0, 8.0], 15.0, 2.0)
+    np.testing.assert_array_equal(g.alpha3, [20.0, 3.0])
+    assert "alpha3=[20.0, 3.0]" in repr(g)
+    # A sequence of equal values is the scalar gains.
+    assert satrise.Gains(0.8, 0.1, [3.0, 3.0], [30.0, 8.0], 15.0, 2.0) == satrise.Gains(
+        0.8, 0.1, 3.0, [30.0, 8.0], 15.0, 2.0
+    )
+    with pytest.raises(satrise.ShapeError, match="alpha3"):
+        satrise.Gains(0.8, 0.1, [20.0, 3.0, 1.0], [30.0, 8.0], 15.0, 2.0)
+    with pytest.raises(satrise.GainError, match="alpha3"):
+        satrise.Gains(0.8, 0.1, [20.0, -3.0], [30.0, 8.0], 15.0, 2.0)
+    with pytest.raises(satrise.GainError, match="alpha3"):
+        satrise.Gains(0.8, 0.1, [20.0, float("nan")], [30.0, 8.0], 15.0, 2.0)
+    # (25) per joint: the light joint's alpha3 is checked against its own gamma1.
+    r = satrise.check_conditions(g, m_lower=0.1, zeta_nd1=1.0, zeta_nd2=1.0, zeta=0.5)
+    assert r["alpha3"].lhs == 3.0
+    assert r["alpha3"].rhs == pytest.approx(0.5 + 8.0**2 * 0.25 / 4)
+    assert r.is_hurwitz
+
+
+def test_designer_chooses_alpha3_per_joint() -> None:
+    d = satrise.design_gains([30.0, 8.0], m_lower=0.1, zeta_nd1=1.0, zeta_nd2=1.0)
+    a3 = d.gains.alpha3
+    assert not isinstance(a3, float) and a3[0] > a3[1]
+    assert d.report.all_hold
+
+
+def test_per_joint_alpha3_runs_a_scenario() -> None:
+    g = satrise.Gains(6.0, 1.0, [40.0, 10.0], [30.0, 8.0], 40.0, 26.0)
+    res = satrise.simulate(gains=g, simulation__duration=0.2)
+    assert res.metrics["bound_violations"] == 0

@@ -331,20 +331,13 @@ pub fn certify(
     })
 }
 
-/// [`certify`] for each joint of `gains` (that joint's `gamma1`).
+/// [`certify`] for each joint of `gains` (that joint's `gamma1` and `alpha3`).
 pub fn certify_gains(gains: &Gains<f64, Dyn>) -> Vec<Result<Certificate, CertificateError>> {
     gains
         .gamma1()
         .iter()
-        .map(|&g1| {
-            certify(
-                gains.alpha1(),
-                gains.alpha2(),
-                gains.alpha3(),
-                g1,
-                gains.gamma2(),
-            )
-        })
+        .zip(gains.alpha3().iter())
+        .map(|(&g1, &a3)| certify(gains.alpha1(), gains.alpha2(), a3, g1, gains.gamma2()))
         .collect()
 }
 
@@ -364,10 +357,12 @@ pub struct CertifiedDesign {
 /// caller left free in `spec`), each candidate made to satisfy (23)-(26) and Routh-Hurwitz by
 /// [`satrise_core::design_gains`] and certified by [`certify`].
 ///
-/// A certificate needs `gamma1_i > alpha1 + alpha2 + alpha3` on every joint (the `(r, r)`
+/// A certificate needs `gamma1_i > alpha1 + alpha2 + alpha3_i` on every joint (the `(r, r)`
 /// entry of `A'X + XA` is `2 X[e2,r] - 2 (gamma1 - alpha1 - alpha2 - alpha3) X[r,r]`), while
-/// (25) asks `alpha3 > 1/2 + gamma1_max^2 zeta^2 / 4`: with very unequal torque limits no
-/// gains may exist.
+/// (25) asks `alpha3_i > 1/2 + gamma1_i^2 zeta^2 / 4`: with `alpha3` per joint (the default,
+/// [`satrise_core::DesignSpec::per_joint_alpha3`]) each joint is constrained by its own
+/// `gamma1_i`; with one shared `alpha3`, by `gamma1_max`, and with very unequal torque limits
+/// no gains may then exist.
 ///
 /// # Errors
 /// The designer's [`satrise_core::GainError`] (as text) for bad inputs, or a message saying
@@ -416,8 +411,21 @@ pub fn design_max_decay(
                 let Ok(design) = satrise_core::design_gains(gamma1.clone(), &candidate) else {
                     continue;
                 };
-                let Ok(certificates) = certify_gains(&design.gains)
-                    .into_iter()
+                let g = &design.gains;
+                // A certificate needs gamma1_i > alpha1 + alpha2 + alpha3_i (see above): skip
+                // the SDPs of a candidate that fails it, and stop at the first joint without one.
+                if g.gamma1()
+                    .iter()
+                    .zip(g.alpha3().iter())
+                    .any(|(&g1, &a3)| g1 <= g.alpha1() + g.alpha2() + a3)
+                {
+                    continue;
+                }
+                let Ok(certificates) = g
+                    .gamma1()
+                    .iter()
+                    .zip(g.alpha3().iter())
+                    .map(|(&g1, &a3)| certify(g.alpha1(), g.alpha2(), a3, g1, g.gamma2()))
                     .collect::<Result<Vec<_>, _>>()
                 else {
                     continue;
@@ -440,8 +448,8 @@ pub fn design_max_decay(
         format!(
             "no gains satisfying (25)-(26) and Routh-Hurwitz have a RISE-type certificate on \
              every joint for gamma1 in [{g_min}, {g_max}]: a certificate needs gamma1_i > \
-             alpha1 + alpha2 + alpha3 on every joint, and (25) asks alpha3 > 1/2 + \
-             gamma1_max^2 zeta^2 / 4"
+             alpha1 + alpha2 + alpha3_i on every joint, and (25) asks alpha3_i > 1/2 + \
+             gamma1_i^2 zeta^2 / 4 (gamma1_max with one shared alpha3)"
         )
     })
 }

@@ -134,9 +134,10 @@ pub struct GainsArgs {
     /// alpha2.
     #[arg(long)]
     pub alpha2: Option<f64>,
-    /// alpha3.
-    #[arg(long)]
-    pub alpha3: Option<f64>,
+    /// alpha3: one number, or one per joint comma-separated (with --check; the designer takes
+    /// one fixed number or chooses one per joint).
+    #[arg(long, value_delimiter = ',')]
+    pub alpha3: Vec<f64>,
     /// gamma2.
     #[arg(long)]
     pub gamma2: Option<f64>,
@@ -795,17 +796,29 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
     };
     if a.check {
         let need = |v: Option<f64>, name: &str| v.ok_or_else(|| format!("--check needs --{name}"));
+        let alpha3 = match a.alpha3.as_slice() {
+            [] => return Err("--check needs --alpha3".into()),
+            [x] => DVector::from_element(gamma1.len(), *x),
+            xs => DVector::from_column_slice(xs),
+        };
         let g = Gains::<f64, Dyn>::new(
             need(a.alpha1, "alpha1")?,
             need(a.alpha2, "alpha2")?,
-            need(a.alpha3, "alpha3")?,
+            alpha3.iter().copied().fold(f64::INFINITY, f64::min),
             gamma1,
             need(a.gamma2, "gamma2")?,
             need(a.beta, "beta")?,
         )
+        .and_then(|g| g.with_alpha3(alpha3))
         .map_err(|e| e.to_string())?;
         let zeta = a.zeta.unwrap_or_else(|| {
-            let upper = 4.0 * (g.alpha3() - 0.5) / g.gamma1_max().powi(2);
+            // (25) per joint: zeta^2 < 4 (alpha3_i - 1/2) / gamma1_i^2 on every joint.
+            let upper = g
+                .alpha3()
+                .iter()
+                .zip(g.gamma1().iter())
+                .map(|(&a3, &g1)| 4.0 * (a3 - 0.5) / (g1 * g1))
+                .fold(f64::INFINITY, f64::min);
             if upper > 0.0 {
                 (upper / g.gamma2()).sqrt().sqrt()
             } else {
@@ -828,12 +841,23 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
             )),
         };
     }
+    let fixed_alpha3 = match a.alpha3.as_slice() {
+        [] => None,
+        [x] => Some(*x),
+        _ => {
+            return Err(
+                "--alpha3: the designer takes one fixed alpha3 (or none, to choose one per joint); \
+                 a list is for --check"
+                    .into(),
+            );
+        }
+    };
     let spec = DesignSpec {
         zeta: a.zeta,
         margin: a.margin,
         alpha1: a.alpha1,
         alpha2: a.alpha2,
-        alpha3: a.alpha3,
+        alpha3: fixed_alpha3,
         gamma2: a.gamma2,
         beta: a.beta,
         ripple: a.ripple_budget.map(|b| (b, period)),
@@ -850,7 +874,7 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
         "alpha1 = {}\nalpha2 = {}\nalpha3 = {}\ngamma1 = {:?}\ngamma2 = {}\nbeta = {}",
         g.alpha1(),
         g.alpha2(),
-        g.alpha3(),
+        alpha3_toml(g),
         g.gamma1().as_slice(),
         g.gamma2(),
         g.beta()
@@ -860,6 +884,15 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
     let _ = write!(out, "{}", ripple_line(g, period));
     let _ = write!(out, "{}", certificate_lines(g));
     Ok(())
+}
+
+/// alpha3 as a scenario file writes it: one number when every joint has the same, else a list.
+fn alpha3_toml(g: &Gains<f64, Dyn>) -> String {
+    if g.alpha3_min() == g.alpha3_max() {
+        format!("{}", g.alpha3_min())
+    } else {
+        format!("{:?}", g.alpha3().as_slice())
+    }
 }
 
 /// `gains --max-decay`: the designer mode of `satrise_sim::certificate::design_max_decay`.

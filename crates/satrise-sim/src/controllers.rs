@@ -114,11 +114,12 @@ where
                 let gains = Gains::new(
                     g.alpha1(),
                     g.alpha2(),
-                    g.alpha3(),
+                    g.alpha3_min(),
                     resized(g.gamma1(), d),
                     g.gamma2(),
                     g.beta(),
-                )?;
+                )?
+                .with_alpha3(resized(g.alpha3(), d))?;
                 AnyController::SatRise(SatRise::new(gains, c.law()))
             }
             Self::Rise(c) => AnyController::Rise(Rise::new(

@@ -280,11 +280,17 @@ where
     Gains::<f64, Dyn>::new(
         g.alpha1(),
         g.alpha2(),
-        g.alpha3(),
+        g.alpha3_min(),
         DVector::from_iterator(g.gamma1().len(), g.gamma1().iter().copied()),
         g.gamma2(),
         g.beta(),
     )
+    .and_then(|d| {
+        d.with_alpha3(DVector::from_iterator(
+            g.alpha3().len(),
+            g.alpha3().iter().copied(),
+        ))
+    })
     .map_err(|e| SimError::Invalid(format!("controller gains: {e}")))
 }
 

@@ -115,11 +115,12 @@ pub fn origin_rate_of(gains: &Gains<f64, Dyn>, inertia: f64) -> f64 {
     gains
         .gamma1()
         .iter()
-        .map(|&g1| {
+        .zip(gains.alpha3().iter())
+        .map(|(&g1, &a3)| {
             origin_rate(
                 gains.alpha1(),
                 gains.alpha2(),
-                gains.alpha3(),
+                a3,
                 g1,
                 gains.gamma2(),
                 inertia,

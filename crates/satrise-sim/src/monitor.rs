@@ -234,19 +234,30 @@ impl MonitorReport {
 }
 
 impl MonitorReport {
-    /// The series as CSV: a header `t,v_l,p,nd_norm,nd_dot_norm`, then one row per sample in
-    /// Rust's shortest round-trip number form.
+    /// The series as CSV: a header `t,v_l,p,nd_norm,nd_dot_norm,v_c,p_kappa`
+    /// ([`crate::sink::MONITOR_CSV_HEADER`]), then one row per sample in Rust's shortest
+    /// round-trip number form; `v_c` and `p_kappa` are `NaN` without a certificate.
     pub fn to_csv(&self) -> String {
         use core::fmt::Write as _;
-        let mut out = String::from("t,v_l,p,nd_norm,nd_dot_norm\n");
+        let mut out = String::from(crate::sink::MONITOR_CSV_HEADER);
         let rows = self
             .t
             .iter()
             .zip(&self.v_l)
             .zip(&self.p)
             .zip(self.nd_norm.iter().zip(&self.nd_dot_norm));
-        for (((t, v), p), (nd, ndd)) in rows {
-            let _ = writeln!(out, "{t:?},{v:?},{p:?},{nd:?},{ndd:?}");
+        // V_c is formed at every sample or at none (`MonitorSeries` keeps the non-NaN ones).
+        let certified = self.v_c.len() == self.t.len();
+        for (i, (((t, v), p), (nd, ndd))) in rows.enumerate() {
+            let (vc, pk) = if certified {
+                (
+                    self.v_c.get(i).copied().unwrap_or(f64::NAN),
+                    self.p_kappa.get(i).copied().unwrap_or(f64::NAN),
+                )
+            } else {
+                (f64::NAN, f64::NAN)
+            };
+            let _ = writeln!(out, "{t:?},{v:?},{p:?},{nd:?},{ndd:?},{vc:?},{pk:?}");
         }
         out
     }
@@ -285,8 +296,16 @@ pub struct MonitorRow {
 impl MonitorRow {
     /// The row's values in the order of [`crate::sink::MONITOR_CSV_HEADER`]'s columns (the
     /// CSV and `.npy` writers both take them from here).
-    pub fn values(&self) -> [f64; 5] {
-        [self.t, self.v_l, self.p, self.nd_norm, self.nd_dot_norm]
+    pub fn values(&self) -> [f64; 7] {
+        [
+            self.t,
+            self.v_l,
+            self.p,
+            self.nd_norm,
+            self.nd_dot_norm,
+            self.v_c,
+            self.p_kappa,
+        ]
     }
 }
 
@@ -330,9 +349,14 @@ struct CertState {
 
 fn zeta_for(gains: &Gains<f64, Dyn>) -> f64 {
     let g = gains.gamma1_max();
-    let a3 = gains.alpha3();
-    if a3 > 0.5 {
-        let upper = 4.0 * (a3 - 0.5) / (g * g);
+    // (25) per joint: zeta^2 < 4 (alpha3_i - 1/2) / gamma1_i^2 on every joint.
+    let upper = gains
+        .alpha3()
+        .iter()
+        .zip(gains.gamma1().iter())
+        .map(|(&a3, &g1)| 4.0 * (a3 - 0.5) / (g1 * g1))
+        .fold(f64::INFINITY, f64::min);
+    if upper > 0.0 && upper.is_finite() {
         let lower = 1.0 / gains.gamma2();
         (upper * lower).sqrt().sqrt()
     } else {
@@ -421,13 +445,13 @@ impl<W> LyapunovMonitor<W> {
         let g = &self.gains;
         let levels = xs
             .iter()
-            .zip(g.gamma1().iter())
-            .map(|(x, &g1)| {
+            .zip(g.gamma1().iter().zip(g.alpha3().iter()))
+            .map(|(x, (&g1, &a3))| {
                 x.map(|x| {
                     let joint = JointGains {
                         alpha1: g.alpha1(),
                         alpha2: g.alpha2(),
-                        alpha3: g.alpha3(),
+                        alpha3: a3,
                         gamma1: g1,
                         gamma2: g.gamma2(),
                     };
@@ -521,7 +545,7 @@ impl<W> LyapunovMonitor<W> {
             .plant
             .mass_matrix(self.nd.workspace_mut(), q, &mut self.m);
         let g = &self.gains;
-        let (a1, a2, a3, g2, beta) = (g.alpha1(), g.alpha2(), g.alpha3(), g.gamma2(), g.beta());
+        let (a1, a2, g2, beta) = (g.alpha1(), g.alpha2(), g.gamma2(), g.beta());
         let r = self.nd.reference();
         let mut sum_lc = 0.0;
         let mut s_sq = 0.0;
@@ -540,6 +564,8 @@ impl<W> LyapunovMonitor<W> {
             let e1dd = at(&r.qdd) - at(qddot);
             let s = at(&state.s);
             let gi = at(g.gamma1());
+            // alpha3 per joint (A3 = diag(alpha3_i) in (8)).
+            let a3 = at(g.alpha3());
             let t1 = tanh(e1);
             let e2 = e1d + a1 * t1 + s;
             let sdot = -gi * e2 + t1 - g2 * s;
@@ -739,11 +765,12 @@ fn cached_certificates(gains: &Gains<f64, Dyn>) -> Vec<Option<(Matrix4<f64>, f64
     gains
         .gamma1()
         .iter()
-        .map(|&g1| {
+        .zip(gains.alpha3().iter())
+        .map(|(&g1, &a3)| {
             let joint = JointGains {
                 alpha1: gains.alpha1(),
                 alpha2: gains.alpha2(),
-                alpha3: gains.alpha3(),
+                alpha3: a3,
                 gamma1: g1,
                 gamma2: gains.gamma2(),
             };

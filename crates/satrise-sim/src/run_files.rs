@@ -101,5 +101,41 @@ fn monitor(r: &MonitorReport) -> Value {
         "zeta": r.zeta,
         "conditions": conditions,
         "consistent": r.consistent(),
+        "certificate": r.certificate.as_ref().map(certificate),
+    })
+}
+
+/// The certificate's verdict (`crate::monitor::CertificateVerdict`): `null` in `monitor`
+/// when no joint has a certificate (or satrise was built without the `sdp` feature).
+fn certificate(c: &crate::monitor::CertificateVerdict) -> Value {
+    let joints: Vec<Value> = c
+        .joints
+        .iter()
+        .map(|j| {
+            j.as_ref().map_or(Value::Null, |j| {
+                json!({
+                    "x": j.x.row_iter().map(|r| r.iter().copied().collect::<Vec<f64>>()).collect::<Vec<_>>(),
+                    "inertia": j.inertia,
+                    "scale": j.scale,
+                    "level": j.level,
+                })
+            })
+        })
+        .collect();
+    json!({
+        "formed": c.all_joints(),
+        "joints": joints,
+        "exact": c.exact,
+        "p_kappa_nonnegative": c.p_kappa_nonnegative,
+        "p_kappa_min": c.p_kappa_min.0,
+        "p_kappa_min_t": c.p_kappa_min.1,
+        "v_increase_max": c.v_increase_max.0,
+        "v_increase_max_t": c.v_increase_max.1,
+        "v_increases": c.v_increases,
+        "v_increases_clamped": c.v_increases_clamped,
+        "first_v_increase": c.first_v_increase,
+        "v_non_increasing": c.v_non_increasing,
+        "level": c.level,
+        "inside_from": c.inside_from,
     })
 }

@@ -159,7 +159,9 @@ pub fn log_csv_header(dof: usize) -> String {
 }
 
 /// The monitor CSV's header.
-pub const MONITOR_CSV_HEADER: &str = "t,v_l,p,nd_norm,nd_dot_norm\n";
+/// `v_c` and `p_kappa` are the certificate's `V_c` and `P_kappa` (`NaN` when no certificate
+/// was formed: some joint without one, or satrise built without the `sdp` feature).
+pub const MONITOR_CSV_HEADER: &str = "t,v_l,p,nd_norm,nd_dot_norm,v_c,p_kappa\n";
 
 /// Writes one log row as CSV (Rust's shortest round-trip number form, so a reader recovers
 /// every value exactly).

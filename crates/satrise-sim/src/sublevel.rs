@@ -121,6 +121,14 @@ fn sphere(p: [f64; 3]) -> Vector4<f64> {
 }
 
 /// The largest `rho` searched: levels above `RHO_MAX^2` are reported as `RHO_MAX^2`.
+///
+/// Why a cap, and why this one: `X` is scaled so that its smallest eigenvalue is 1, so
+/// `z'Xz <= 1e6` contains every `z` with `|z| <= 1e3`, errors of a thousand rad (or rad/s)
+/// that no run reaches; a level at the cap means "no point where `V_c'` stops decreasing was
+/// found within that ball", and is reported as the cap rather than as infinite. (Capping at
+/// the level whose ellipsoid stays in `|s| <= 1`, `1 / (X^-1)[s,s]`, is tighter but excludes
+/// states: `{z'Xz <= c}` may leave `|s| <= 1` and still be a certified region of the states
+/// inside it, so it was not taken.)
 const RHO_MAX: f64 = 1e3;
 
 /// The first `rho < limit` along the unit direction `w` (in `z`) where `(Xz)' f(z) >= 0`,

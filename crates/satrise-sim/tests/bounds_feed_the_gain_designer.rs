@@ -85,7 +85,7 @@ fn nd_bounds_match_the_monitor_and_designed_gains_satisfy_the_conditions() {
     let g = &design.gains;
     s.controller.alpha1 = Some(g.alpha1());
     s.controller.alpha2 = Some(g.alpha2());
-    s.controller.alpha3 = Some(g.alpha3());
+    s.controller.alpha3 = Some(PerJoint::Each(g.alpha3().iter().copied().collect()));
     s.controller.gamma1 = Some(PerJoint::Each(g.gamma1().iter().copied().collect()));
     s.controller.gamma2 = Some(g.gamma2());
     s.controller.beta = Some(g.beta());

@@ -48,12 +48,13 @@ fn with_gains(text: &str, g: &Gains<f64, Dyn>) -> String {
             out.push('\n');
             if in_controller {
                 let g1: Vec<String> = g.gamma1().iter().map(|v| format!("{v:?}")).collect();
+                let a3: Vec<String> = g.alpha3().iter().map(|v| format!("{v:?}")).collect();
                 let _ = write!(
                     out,
-                    "law = \"derived\"\nalpha1 = {:?}\nalpha2 = {:?}\nalpha3 = {:?}\ngamma1 = [{}]\ngamma2 = {:?}\nbeta = {:?}\n",
+                    "law = \"derived\"\nalpha1 = {:?}\nalpha2 = {:?}\nalpha3 = [{}]\ngamma1 = [{}]\ngamma2 = {:?}\nbeta = {:?}\n",
                     g.alpha1(),
                     g.alpha2(),
-                    g.alpha3(),
+                    a3.join(", "),
                     g1.join(", "),
                     g.gamma2(),
                     g.beta()
@@ -187,7 +188,7 @@ fn on_a_1_kg_m2_joint_v_c_decreases_where_v_l_rises_and_a_perturbed_x_fails() {
     let a = linearisation(
         g.alpha1(),
         g.alpha2(),
-        g.alpha3(),
+        g.alpha3()[0],
         g.gamma1()[0],
         g.gamma2(),
     );

@@ -43,7 +43,7 @@ fn run_without_arguments_writes_log_and_plots() {
     assert!(csv.starts_with("t,q_0,q_1,qdot_0"));
     assert_eq!(csv.lines().count(), 20_002, "header + 20,001 samples");
     let mon = std::fs::read_to_string(dir.join("monitor.csv")).unwrap();
-    assert!(mon.starts_with("t,v_l,p,nd_norm,nd_dot_norm\n"));
+    assert!(mon.starts_with("t,v_l,p,nd_norm,nd_dot_norm,v_c,p_kappa\n"));
     assert!(mon.lines().count() > 1_000, "the monitor's series");
 }
 

@@ -237,7 +237,7 @@ fn gains_failing_the_test_drive_the_loop_away_from_the_origin() {
         "alpha1 = {}\nalpha2 = {}\nalpha3 = {}\ngamma2 = {}\nbeta = {}",
         g.alpha1(),
         g.alpha2(),
-        g.alpha3(),
+        g.alpha3()[0],
         g.gamma2(),
         g.beta()
     ));

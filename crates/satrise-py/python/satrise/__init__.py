@@ -30,6 +30,7 @@ from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any, Optional, Union
 
 from satrise._satrise import (
+    CertificateError,
     Comparison,
     ConditionCheck,
     ConditionReport,
@@ -51,9 +52,11 @@ from satrise._satrise import (
     UrdfError,
     UrdfRobot,
     __version__,
+    certificate,
     check_conditions,
     compare,
     design_gains,
+    has_sdp,
     lyapunov_origin_rate,
     tune,
 )
@@ -64,6 +67,9 @@ if TYPE_CHECKING:
     from satrise import plot as plot
 
 __all__ = [
+    "CertificateError",
+    "certificate",
+    "has_sdp",
     "Comparison",
     "ConditionCheck",
     "ConditionReport",
@@ -123,6 +129,10 @@ def _gain_overrides(gains: Gains, overrides: Mapping[str, Any]) -> dict[str, Any
         raise InputError(f"gains= and the override(s) {', '.join(clash)} both set the gains: pass one")
     out: dict[str, Any] = {f"controller.{k}": getattr(gains, k) for k in _GAIN_KEYS}
     out["controller.gamma1"] = gains.gamma1.tolist()
+    # alpha3 is a float, or one per joint (an array): a list in the scenario.
+    alpha3 = gains.alpha3
+    if not isinstance(alpha3, float):
+        out["controller.alpha3"] = [float(x) for x in alpha3]
     return out
 
 

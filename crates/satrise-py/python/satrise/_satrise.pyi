@@ -21,6 +21,7 @@ __all__ = [
     "UrdfError",
     "SimulationError",
     "FaultedError",
+    "CertificateError",
     "__version__",
     "Gains",
     "ConditionCheck",
@@ -42,6 +43,8 @@ __all__ = [
     "tune",
     "Comparison",
     "compare",
+    "certificate",
+    "has_sdp",
 ]
 __version__: str
 
@@ -57,6 +60,7 @@ class SimulationError(SatriseError):
     signal: Optional[str]
 
 class FaultedError(SatriseError): ...
+class CertificateError(SatriseError): ...
 
 @final
 class Gains:
@@ -64,7 +68,7 @@ class Gains:
         cls,
         alpha1: float,
         alpha2: float,
-        alpha3: float,
+        alpha3: Union[float, _ArrayLike],
         gamma1: Union[float, _ArrayLike],
         gamma2: float,
         beta: float,
@@ -76,7 +80,7 @@ class Gains:
     @property
     def alpha2(self) -> float: ...
     @property
-    def alpha3(self) -> float: ...
+    def alpha3(self) -> Union[float, _Array]: ...
     @property
     def gamma1(self) -> _Array: ...
     @property
@@ -168,7 +172,14 @@ def design_gains(
     alpha3: Optional[float] = None,
     gamma2: Optional[float] = None,
     beta: Optional[float] = None,
+    max_decay: bool = False,
 ) -> Design: ...
+def certificate(
+    gains: Gains,
+    *,
+    inertia: Optional[Union[float, _ArrayLike]] = None,
+) -> list[dict[str, Any]]: ...
+def has_sdp() -> bool: ...
 @final
 class Controller:
     def __new__(cls, gains: Gains, law: str = "derived") -> "Controller": ...

@@ -94,14 +94,16 @@ impl ControllerSpec {
         Ok(match kind {
             K::Satrise => {
                 let gamma1 = need_vec(&self.gamma1, "gamma1")?;
+                let alpha3 = need_vec(&self.alpha3, "alpha3")?;
                 let gains = Gains::<f64, Dyn>::new(
                     need(self.alpha1, "alpha1")?,
                     need(self.alpha2, "alpha2")?,
-                    need(self.alpha3, "alpha3")?,
+                    alpha3.iter().copied().fold(f64::INFINITY, f64::min),
                     gamma1,
                     need(self.gamma2, "gamma2")?,
                     need(self.beta, "beta")?,
                 )
+                .and_then(|g| g.with_alpha3(alpha3))
                 .map_err(gains_err)?;
                 let law = match self.law.unwrap_or_default() {
                     LawSpec::Derived => Law::Derived,

@@ -211,8 +211,8 @@ pub struct ControllerSpec {
     pub alpha1: Option<f64>,
     /// satrise, rise: alpha2.
     pub alpha2: Option<f64>,
-    /// satrise: alpha3.
-    pub alpha3: Option<f64>,
+    /// satrise: alpha3, one number or one per joint (`A3 = diag(alpha3_i)`).
+    pub alpha3: Option<PerJoint>,
     /// satrise: the torque bound, one number or one per joint.
     pub gamma1: Option<PerJoint>,
     /// satrise: gamma2.
