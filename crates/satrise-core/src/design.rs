@@ -135,6 +135,57 @@ where
     })
 }
 
+/// Raises alpha2 or alpha3 (see [`design_gains`]) until every joint's linearisation passes the
+/// second Routh-Hurwitz inequality with the margin; `fixed` says which the caller fixed.
+fn raise_for_hurwitz<T: RealField + Copy, D: Dim>(
+    gamma1: &OVector<T, D>,
+    a1: T,
+    g2: T,
+    spec: &DesignSpec<T>,
+    fixed: (Option<T>, Option<T>),
+    a2: &mut T,
+    a3: &mut OVector<T, D>,
+) -> Result<(), GainError>
+where
+    DefaultAllocator: Allocator<D>,
+{
+    let margin = spec.margin;
+    let need = hurwitz_sums(gamma1, a1, g2);
+    match fixed {
+        // alpha3 free per joint: each joint's alpha3 raised as that joint needs (raising the
+        // shared alpha2 instead would take every other joint further from a certificate,
+        // which needs gamma1_i > alpha1 + alpha2 + alpha3_i).
+        (_, None) if spec.per_joint_alpha3 => {
+            a3.zip_apply(&need, |x, n| *x = x.max(margin * n - *a2));
+        }
+        // alpha2 free: raised (it is shared) until every joint has the margin.
+        (None, _) => {
+            for (&n, &x) in need.iter().zip(a3.iter()) {
+                *a2 = a2.max(margin * n - x);
+            }
+        }
+        // alpha2 fixed, one shared alpha3: raised as the neediest joint needs.
+        (Some(_), None) => {
+            let shared = need
+                .iter()
+                .zip(a3.iter())
+                .fold(T::zero(), |s, (&n, &x)| s.max(x.max(margin * n - *a2)));
+            a3.fill(shared);
+        }
+        (Some(_), Some(_)) => {
+            for (joint, (&n, &x)) in need.iter().zip(a3.iter()).enumerate() {
+                if *a2 + x <= n {
+                    return Err(GainError::NotHurwitz {
+                        joint,
+                        condition: Condition::HurwitzRouth,
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 fn opt<T: RealField + Copy>(v: Option<T>, param: Param) -> Result<Option<T>, GainError> {
     v.map(|x| check_gain(x, param)).transpose()
 }
@@ -250,39 +301,15 @@ where
         None => gamma1.map(|_| margin * (half + g_max * g_max * zeta2 / four)),
     };
     let g2 = fixed_g2.unwrap_or_else(|| margin / zeta2);
-    let need = hurwitz_sums(&gamma1, a1, g2);
-    match (fixed_a2, fixed_a3) {
-        // alpha3 free per joint: each joint's alpha3 raised as that joint needs (raising the
-        // shared alpha2 instead would take every other joint further from a certificate,
-        // which needs gamma1_i > alpha1 + alpha2 + alpha3_i).
-        (_, None) if spec.per_joint_alpha3 => {
-            a3.zip_apply(&need, |x, n| *x = x.max(margin * n - a2));
-        }
-        // alpha2 free: raised (it is shared) until every joint has the margin.
-        (None, _) => {
-            for (&n, &x) in need.iter().zip(a3.iter()) {
-                a2 = a2.max(margin * n - x);
-            }
-        }
-        // alpha2 fixed, one shared alpha3: raised as the neediest joint needs.
-        (Some(_), None) => {
-            let shared = need
-                .iter()
-                .zip(a3.iter())
-                .fold(T::zero(), |s, (&n, &x)| s.max(x.max(margin * n - a2)));
-            a3.fill(shared);
-        }
-        (Some(_), Some(_)) => {
-            for (joint, (&n, &x)) in need.iter().zip(a3.iter()).enumerate() {
-                if a2 + x <= n {
-                    return Err(GainError::NotHurwitz {
-                        joint,
-                        condition: Condition::HurwitzRouth,
-                    });
-                }
-            }
-        }
-    }
+    raise_for_hurwitz(
+        &gamma1,
+        a1,
+        g2,
+        spec,
+        (fixed_a2, fixed_a3),
+        &mut a2,
+        &mut a3,
+    )?;
     // (26) per joint: beta gamma1_i > zeta_Nd1 + zeta_Nd2 / alpha3_i; beta from the joint
     // that needs the largest (with one alpha3, the joint of gamma1_min).
     let mut beta_rhs =

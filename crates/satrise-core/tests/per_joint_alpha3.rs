@@ -1,7 +1,7 @@
 //! A per-joint alpha3 (`A3 = diag(alpha3_i)` in (8) and (15); docs/lyapunov.md, "Per-joint
 //! conditions"): validated like gamma1, broadcast by the scalar constructors, used joint by
 //! joint by the law, (25)-(26), Routh-Hurwitz and the designer.
-#![allow(clippy::unwrap_used, clippy::indexing_slicing)]
+#![allow(clippy::unwrap_used, clippy::indexing_slicing, clippy::float_cmp)]
 
 use satrise_core::nalgebra::{DVector, Matrix2, Vector2};
 use satrise_core::{

@@ -4,7 +4,7 @@
 //! `CertificateError` naming it.
 
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::PyList;
 
 use crate::errors::{self, Kind};
 use crate::gains::Gains;
@@ -72,6 +72,7 @@ fn joints<'py>(
     gains: &Gains,
     inertia: Option<&nalgebra::DVector<f64>>,
 ) -> PyResult<Bound<'py, PyList>> {
+    use pyo3::types::PyDict;
     use satrise_sim::certificate::{certify_gains, has_rise_structure};
     use satrise_sim::sublevel::{JointGains, certified_level};
     let g = &gains.inner;

@@ -136,6 +136,7 @@ impl Gains {
     /// alpha3 (1/s), eq. (8): a float when every joint has the same, else one per joint (a
     /// NumPy array).
     #[getter]
+    #[allow(clippy::float_cmp)] // exactly equal: one value broadcast
     fn alpha3<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let g = &self.inner;
         if g.alpha3_min() == g.alpha3_max() {
@@ -188,6 +189,7 @@ impl Gains {
 struct Alpha3Text<'a>(&'a CoreGains<f64, Dyn>);
 
 impl core::fmt::Debug for Alpha3Text<'_> {
+    #[allow(clippy::float_cmp)] // exactly equal: one value broadcast
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         let g = self.0;
         if g.alpha3_min() == g.alpha3_max() {

@@ -795,22 +795,7 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
         zeta_nd2: pick(a.zeta_nd2, estimated.map(|b| b.zeta_nd2), "zeta-nd2")?,
     };
     if a.check {
-        let need = |v: Option<f64>, name: &str| v.ok_or_else(|| format!("--check needs --{name}"));
-        let alpha3 = match a.alpha3.as_slice() {
-            [] => return Err("--check needs --alpha3".into()),
-            [x] => DVector::from_element(gamma1.len(), *x),
-            xs => DVector::from_column_slice(xs),
-        };
-        let g = Gains::<f64, Dyn>::new(
-            need(a.alpha1, "alpha1")?,
-            need(a.alpha2, "alpha2")?,
-            alpha3.iter().copied().fold(f64::INFINITY, f64::min),
-            gamma1,
-            need(a.gamma2, "gamma2")?,
-            need(a.beta, "beta")?,
-        )
-        .and_then(|g| g.with_alpha3(alpha3))
-        .map_err(|e| e.to_string())?;
+        let g = check_gains_arg(a, gamma1)?;
         let zeta = a.zeta.unwrap_or_else(|| {
             // (25) per joint: zeta^2 < 4 (alpha3_i - 1/2) / gamma1_i^2 on every joint.
             let upper = g
@@ -841,17 +826,7 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
             )),
         };
     }
-    let fixed_alpha3 = match a.alpha3.as_slice() {
-        [] => None,
-        [x] => Some(*x),
-        _ => {
-            return Err(
-                "--alpha3: the designer takes one fixed alpha3 (or none, to choose one per joint); \
-                 a list is for --check"
-                    .into(),
-            );
-        }
-    };
+    let fixed_alpha3 = designer_alpha3(a)?;
     let spec = DesignSpec {
         zeta: a.zeta,
         margin: a.margin,
@@ -886,7 +861,43 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
     Ok(())
 }
 
+/// The gains of `satrise gains --check`: every gain required, `--alpha3` one number or one per
+/// joint.
+fn check_gains_arg(a: &GainsArgs, gamma1: DVector<f64>) -> Result<Gains<f64, Dyn>, String> {
+    let need = |v: Option<f64>, name: &str| v.ok_or_else(|| format!("--check needs --{name}"));
+    let (alpha1, alpha2) = (need(a.alpha1, "alpha1")?, need(a.alpha2, "alpha2")?);
+    let alpha3 = match a.alpha3.as_slice() {
+        [] => return Err("--check needs --alpha3".into()),
+        [x] => DVector::from_element(gamma1.len(), *x),
+        xs => DVector::from_column_slice(xs),
+    };
+    Gains::<f64, Dyn>::new(
+        alpha1,
+        alpha2,
+        alpha3.iter().copied().fold(f64::INFINITY, f64::min),
+        gamma1,
+        need(a.gamma2, "gamma2")?,
+        need(a.beta, "beta")?,
+    )
+    .and_then(|g| g.with_alpha3(alpha3))
+    .map_err(|e| e.to_string())
+}
+
+/// The designer's fixed alpha3: none, or one number (a list is for `--check`).
+fn designer_alpha3(a: &GainsArgs) -> Result<Option<f64>, String> {
+    match a.alpha3.as_slice() {
+        [] => Ok(None),
+        [x] => Ok(Some(*x)),
+        _ => Err(
+            "--alpha3: the designer takes one fixed alpha3 (or none, to choose one per joint); \
+                 a list is for --check"
+                .into(),
+        ),
+    }
+}
+
 /// alpha3 as a scenario file writes it: one number when every joint has the same, else a list.
+#[allow(clippy::float_cmp)] // exactly equal: one value broadcast
 fn alpha3_toml(g: &Gains<f64, Dyn>) -> String {
     if g.alpha3_min() == g.alpha3_max() {
         format!("{}", g.alpha3_min())
