@@ -112,7 +112,12 @@ fn designer_satisfies_every_condition_with_the_margin() {
     assert!((d.gains.gamma2() - 1.5 * 40.0).abs() < 1e-9);
     // alpha3 per joint: the heaviest joint's is margin * (1/2 + g_max / 2).
     assert!((d.gains.alpha3()[0] - 1.5 * (0.5 + 40.0)).abs() < 1e-9);
-    assert!(d.gains.alpha3()[2] < d.gains.alpha3()[1]);
+    // Each joint's alpha3 is at least (25) with the margin for its own gamma1 (raised above
+    // it when that joint's Routh-Hurwitz test needs more).
+    let z2 = d.zeta * d.zeta;
+    for (&a3, &g1) in d.gains.alpha3().iter().zip(limits.iter()) {
+        assert!(a3 >= 1.5 * (0.5 + g1 * g1 * z2 / 4.0) * (1.0 - 1e-12));
+    }
     for c in &d.report.checks {
         if c.rhs > 0.0 {
             assert!(
