@@ -90,7 +90,18 @@ fn the_max_decay_designer_certifies_the_light_joint() {
     let d = design_max_decay(&DVector::from_element(1, 15.0), &spec).unwrap();
     assert!(d.design.report.all_hold_and_hurwitz());
     assert!(d.sigma > 1.0, "sigma {}", d.sigma);
-    // Unequal torque limits (30, 8): (25) with gamma1_max leaves no room below gamma1_min.
-    let err = design_max_decay(&DVector::from_vec(vec![30.0, 8.0]), &spec).unwrap_err();
-    assert!(err.contains("gamma1_i > alpha1 + alpha2 + alpha3"), "{err}");
+    // Unequal torque limits (30, 8): with one shared alpha3, (25) with gamma1_max leaves no
+    // room below gamma1_min; with alpha3 per joint (the default) both joints are certified.
+    let shared = DesignSpec {
+        per_joint_alpha3: false,
+        ..spec
+    };
+    let err = design_max_decay(&DVector::from_vec(vec![30.0, 8.0]), &shared).unwrap_err();
+    assert!(
+        err.contains("gamma1_i > alpha1 + alpha2 + alpha3_i"),
+        "{err}"
+    );
+    let d = design_max_decay(&DVector::from_vec(vec![30.0, 8.0]), &spec).unwrap();
+    assert_eq!(d.certificates.len(), 2);
+    assert!(d.sigma > 0.0 && d.design.report.all_hold_and_hurwitz());
 }
