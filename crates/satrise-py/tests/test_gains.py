@@ -83,9 +83,10 @@ def test_per_joint_alpha3() -> None:
     with pytest.raises(satrise.GainError, match="alpha3"):
         satrise.Gains(0.8, 0.1, [20.0, float("nan")], [30.0, 8.0], 15.0, 2.0)
     # (25) per joint: the light joint's alpha3 is checked against its own gamma1.
-    r = satrise.check_conditions(g, m_lower=0.1, zeta_nd1=1.0, zeta_nd2=1.0, zeta=0.5)
+    r = satrise.check_conditions(g, m_lower=0.1, zeta_nd1=1.0, zeta_nd2=1.0, zeta=0.2)
     assert r["alpha3"].lhs == 3.0
-    assert r["alpha3"].rhs == pytest.approx(0.5 + 8.0**2 * 0.25 / 4)
+    assert r["alpha3"].rhs == pytest.approx(0.5 + 8.0**2 * 0.04 / 4)
+    assert r["alpha3"].holds
     assert r.is_hurwitz
 
 
