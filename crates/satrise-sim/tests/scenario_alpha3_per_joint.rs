@@ -46,3 +46,77 @@ fn bad_alpha3_lists_name_the_key() {
         assert!(err.contains(needle), "{value}: {err}");
     }
 }
+
+fn cli(args: &[&str]) -> (i32, String, String) {
+    let (mut out, mut err) = (Vec::new(), Vec::new());
+    let code =
+        satrise_sim::cli::main_with(args.iter().map(ToString::to_string), &mut out, &mut err);
+    (
+        code,
+        String::from_utf8(out).unwrap(),
+        String::from_utf8(err).unwrap(),
+    )
+}
+
+#[test]
+fn gains_check_takes_alpha3_per_joint() {
+    let base = [
+        "gains",
+        "--check",
+        "--gamma1",
+        "30,8",
+        "--alpha1",
+        "0.8",
+        "--alpha2",
+        "0.1",
+        "--gamma2",
+        "15",
+        "--beta",
+        "2",
+        "--m-lower",
+        "0.1",
+        "--zeta-nd1",
+        "1",
+        "--zeta-nd2",
+        "1",
+        "--zeta",
+        "0.28",
+    ];
+    let (code, out, err) = cli(&[&base[..], &["--alpha3", "20,3"]].concat());
+    assert_eq!(code, 0, "{out}{err}");
+    let (code, out, err) = cli(&[&base[..], &["--alpha3", "20,3,1"]].concat());
+    assert_ne!(code, 0);
+    assert!(format!("{out}{err}").contains("alpha3"), "{out}{err}");
+    // The designer takes one fixed alpha3 or chooses one per joint.
+    let (code, out, err) = cli(&[
+        "gains",
+        "--gamma1",
+        "30,8",
+        "--m-lower",
+        "0.1",
+        "--zeta-nd1",
+        "1",
+        "--zeta-nd2",
+        "1",
+        "--alpha3",
+        "20,3",
+    ]);
+    assert_ne!(code, 0);
+    assert!(format!("{out}{err}").contains("--alpha3"), "{out}{err}");
+    let (code, out, _) = cli(&[
+        "gains",
+        "--gamma1",
+        "30,8",
+        "--m-lower",
+        "0.1",
+        "--zeta-nd1",
+        "1",
+        "--zeta-nd2",
+        "1",
+    ]);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("alpha3 = ["),
+        "per joint, as a scenario list: {out}"
+    );
+}
