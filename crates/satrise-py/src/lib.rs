@@ -11,6 +11,7 @@
 //! simulator's own; a Python `Controller` can be stepped against any model).
 #![allow(clippy::needless_pass_by_value)] // pyo3 extracts arguments by value
 
+pub mod certificate;
 pub mod compare;
 pub mod controller;
 pub mod convert;
@@ -51,5 +52,7 @@ fn _satrise(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<compare::Comparison>()?;
     m.add_function(wrap_pyfunction!(compare::compare_controllers, m)?)?;
     m.add_function(wrap_pyfunction!(robustness::robustness, m)?)?;
+    m.add_function(wrap_pyfunction!(certificate::certificate, m)?)?;
+    m.add_function(wrap_pyfunction!(certificate::has_sdp, m)?)?;
     Ok(())
 }

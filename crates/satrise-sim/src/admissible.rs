@@ -49,16 +49,29 @@ pub fn scenario_bounds(built: &Built, safety: f64) -> Option<Bounds<f64>> {
 }
 
 /// The zeta of (24) at which `gains` are checked: (25) needs `1 / gamma2 < zeta^2 <
-/// 4 (alpha3 - 1/2) / gamma1_max^2`; this is the geometric mean of that interval's ends
-/// (as `satrise gains --check` picks it), or `None` when the interval is empty (then no
-/// zeta satisfies both alpha3's and gamma2's conditions).
+/// 4 (alpha3_i - 1/2) / gamma1_i^2` on every joint; this is the geometric mean of that
+/// interval's ends (as `satrise gains --check` picks it), or `None` when the interval is
+/// empty (then no zeta satisfies both alpha3's and gamma2's conditions).
 pub fn zeta_for<D: Dim>(gains: &Gains<f64, D>) -> Option<f64>
 where
     nalgebra::DefaultAllocator: nalgebra::allocator::Allocator<D>,
 {
-    let upper = 4.0 * (gains.alpha3() - 0.5) / gains.gamma1_max().powi(2);
+    let upper = alpha3_upper(gains);
     let lower = 1.0 / gains.gamma2();
     (upper > lower && upper.is_finite()).then(|| (upper * lower).sqrt().sqrt())
+}
+
+/// `min_i 4 (alpha3_i - 1/2) / gamma1_i^2`, the upper end of (25)'s interval for zeta^2.
+fn alpha3_upper<D: Dim>(gains: &Gains<f64, D>) -> f64
+where
+    nalgebra::DefaultAllocator: nalgebra::allocator::Allocator<D>,
+{
+    gains
+        .alpha3()
+        .iter()
+        .zip(gains.gamma1().iter())
+        .map(|(&a3, &g1)| 4.0 * (a3 - 0.5) / (g1 * g1))
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The verdict on one set of gains.
@@ -70,8 +83,8 @@ pub struct Admissibility {
     pub report: Option<ConditionReport<f64>>,
     /// How far from admissible, 0 when admissible: the sum of each failed inequality's
     /// relative shortfall `(rhs - lhs) / max(|rhs|, 1)` (the Hurwitz test's as
-    /// `-relative_margin`), or the relative shortfall of `(alpha3 - 1/2) gamma2 >
-    /// gamma1_max^2 / 4` when there is no zeta. Graded so that an optimiser penalised by it
+    /// `-relative_margin`), or the relative shortfall of `4 (alpha3_i - 1/2) gamma2 /
+    /// gamma1_i^2 > 1` on the worst joint when there is no zeta. Graded so that an optimiser penalised by it
     /// is led back towards admissible gains.
     pub violation: f64,
 }
@@ -88,7 +101,8 @@ impl Admissibility {
     pub fn failures(&self) -> String {
         let Some(r) = &self.report else {
             return if self.zeta.is_none() {
-                "no zeta satisfies (25): (alpha3 - 1/2) gamma2 <= gamma1_max^2 / 4".to_string()
+                "no zeta satisfies (25): (alpha3_i - 1/2) gamma2 <= gamma1_i^2 / 4 on a joint"
+                    .to_string()
             } else {
                 "the bounds are invalid".to_string()
             };
@@ -119,8 +133,9 @@ where
 {
     let shortfall = |lhs: f64, rhs: f64| ((rhs - lhs) / rhs.abs().max(1.0)).max(0.0);
     let Some(zeta) = zeta_for(gains) else {
-        let lhs = (gains.alpha3() - 0.5) * gains.gamma2();
-        let rhs = gains.gamma1_max().powi(2) / 4.0;
+        // (25)'s interval is empty: 4 (alpha3_i - 1/2) gamma2 / gamma1_i^2 <= 1 on some joint.
+        let lhs = alpha3_upper(gains) * gains.gamma2();
+        let rhs = 1.0;
         return Admissibility {
             zeta: None,
             report: None,

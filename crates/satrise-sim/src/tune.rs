@@ -222,16 +222,20 @@ fn gate(value: &Value, base: &Path) -> Result<Option<Gate>, ScenarioError> {
     let designed = if initial_holds {
         Vec::new()
     } else {
+        // One shared alpha3: the tuner's `controller.alpha3` key is a scalar.
         satrise_core::design_gains(
             c.gains().gamma1().clone(),
-            &satrise_core::DesignSpec::new(bounds),
+            &satrise_core::DesignSpec {
+                per_joint_alpha3: false,
+                ..satrise_core::DesignSpec::new(bounds)
+            },
         )
         .map(|d| {
             let g = &d.gains;
             vec![
                 ("controller.alpha1", g.alpha1()),
                 ("controller.alpha2", g.alpha2()),
-                ("controller.alpha3", g.alpha3()),
+                ("controller.alpha3", g.alpha3_max()),
                 ("controller.gamma2", g.gamma2()),
                 ("controller.beta", g.beta()),
             ]
