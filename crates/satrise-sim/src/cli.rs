@@ -1,7 +1,7 @@
 //! The `satrise` command line: `satrise run [SCENARIO.toml] [--out DIR]` and `satrise gains`.
 
 use std::fmt::Write as _;
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
@@ -222,28 +222,25 @@ pub fn main_with_cancel<I: IntoIterator<Item = String>>(
     }
 }
 
-/// A progress bar on stderr, drawn only when stderr is a terminal.
+/// A progress bar on stderr (indicatif: bar, percentage, elapsed time and ETA), drawn only
+/// when stderr is a terminal (indicatif hides it otherwise); `f` is the fraction done.
 fn progress_bar() -> impl FnMut(f64) {
-    let tty = std::io::stderr().is_terminal();
-    let mut last = -1_i64;
+    const STEPS: u64 = 1000;
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(STEPS),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "[{bar:30}] {percent:>3}% {elapsed_precise} (ETA {eta})",
+    ) {
+        bar.set_style(style.progress_chars("#>-"));
+    }
     move |f: f64| {
-        if !tty {
-            return;
-        }
-        #[allow(clippy::cast_possible_truncation)]
-        let pct = (f * 100.0).round() as i64;
-        if pct != last {
-            last = pct;
-            #[allow(clippy::cast_sign_loss)]
-            let filled = (pct / 4).clamp(0, 25) as usize;
-            eprint!(
-                "\r[{}{}] {pct:3}%",
-                "#".repeat(filled),
-                " ".repeat(25 - filled)
-            );
-            if pct >= 100 {
-                eprintln!();
-            }
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let pos = (f.clamp(0.0, 1.0) * STEPS as f64).round() as u64;
+        bar.set_position(pos);
+        if pos >= STEPS {
+            bar.finish();
         }
     }
 }
