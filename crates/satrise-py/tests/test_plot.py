@@ -31,3 +31,32 @@ def test_lyapunov_needs_the_monitor() -> None:
     r = satrise.simulate(**{"simulation.duration": 0.5, "simulation.monitor": False})
     with pytest.raises(ValueError, match="no Lyapunov monitor"):
         plot.lyapunov(r)
+
+
+def test_figures_are_readable(tmp_path: Path) -> None:
+    """Joints from 1, q and qd in different styles, a log |e1| panel, legends off the axes,
+    V_L and P labelled; satrise.plot after a plain ``import satrise``."""
+    import subprocess
+    import sys
+
+    plain = "import satrise; print(callable(satrise.plot.tracking))"
+    done = subprocess.run([sys.executable, "-c", plain], capture_output=True, text=True)
+    assert done.stdout.strip() == "True", done.stderr
+    r = satrise.simulate(**{"simulation.duration": 2.0})
+    fig = plot.tracking(r)
+    q_line, qd_line = fig.axes[0].lines[:2]
+    assert (q_line.get_label(), qd_line.get_label()) == ("q_1", "qd_1")
+    assert q_line.get_color() != qd_line.get_color()
+    assert q_line.get_linestyle() != qd_line.get_linestyle()
+    assert fig.axes[1].get_ylabel() == "joint 2 (rad)"
+    legend = fig.axes[0].get_legend()
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    box, axes_box = legend.get_window_extent(renderer), fig.axes[0].get_window_extent(renderer)
+    assert box.x0 >= axes_box.x1, "the legend overlaps the data"
+    err = plot.error(r)
+    assert len(err.axes) == 3 and err.axes[-1].get_yscale() == "log"
+    assert [ln.get_label() for ln in err.axes[-1].lines] == ["|e1_1|", "|e1_2|"]
+    lyap = plot.lyapunov(r)
+    assert "mixed units" in lyap.axes[0].get_ylabel()
+    assert "mixed units" in lyap.axes[1].get_ylabel()

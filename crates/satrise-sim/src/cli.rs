@@ -651,35 +651,45 @@ fn write_plots(r: &SimResult, dir: &Path) -> Result<Vec<PathBuf>, String> {
         written.push(p);
         Ok(())
     };
+    // Joints numbered from 1, as in the paper.
     let mut tracking = Figure::new("Tracking: q and qd").xlabel("t (s)");
     let mut error = Figure::new("Tracking error e1 = qd - q").xlabel("t (s)");
     let mut torque = Figure::new("Torque u with its bound gamma1").xlabel("t (s)");
     for i in 0..n {
+        let j = i + 1;
         tracking = tracking
-            .subplot(format!("joint {i} (rad)"))
-            .line(format!("q_{i}"), &log.t, &log.joint(&log.q, i))
-            .line(format!("qd_{i}"), &log.t, &log.joint(&log.qd, i));
-        error = error.subplot(format!("e1_{i} (rad)")).line(
-            format!("e1_{i}"),
+            .subplot(format!("joint {j} (rad)"))
+            .line(format!("q_{j}"), &log.t, &log.joint(&log.q, i))
+            .line(format!("qd_{j}"), &log.t, &log.joint(&log.qd, i));
+        error = error.subplot(format!("e1_{j} (rad)")).line(
+            format!("e1_{j}"),
             &log.t,
             &log.joint(&log.e1, i),
         );
         let bound = r.metrics.limit.get(i).copied().unwrap_or(0.0);
         torque = torque
-            .subplot(format!("u_{i} (N m)"))
-            .line(format!("u_{i}"), &log.t, &log.joint(&log.u, i))
-            .symmetric_bound(format!("+-gamma1_{i}"), bound);
+            .subplot(format!("u_{j} (N m)"))
+            .line(format!("u_{j}"), &log.t, &log.joint(&log.u, i))
+            .symmetric_bound(format!("+-gamma1_{j}"), bound);
+    }
+    // |e1| on a log axis: the steady-state error (1e-4 rad and below) under the transient.
+    error = error.log_subplot("|e1| (rad, log)");
+    for i in 0..n {
+        let abs: Vec<f64> = log.joint(&log.e1, i).iter().map(|e| e.abs()).collect();
+        error = error.line(format!("|e1_{}|", i + 1), &log.t, &abs);
     }
     save(tracking, "tracking.svg")?;
     save(error, "error.svg")?;
     save(torque, "torque.svg")?;
     if let Some(mon) = &r.monitor {
-        let fig = Figure::new("Lyapunov monitor")
+        // V_L (31) and P (29) sum terms of different units (rad, rad/s, N m s): their values
+        // are in SI units, the sum has none.
+        let fig = Figure::new("Lyapunov monitor: V_L (eq. 31) and P (eq. 29)")
             .xlabel("t (s)")
-            .subplot("V_L (31)")
-            .line("V_L", &mon.t, &mon.v_l)
-            .subplot("P (29)")
-            .line("P", &mon.t, &mon.p)
+            .subplot("V_L (SI values, mixed units)")
+            .line("V_L, Lyapunov function", &mon.t, &mon.v_l)
+            .subplot("P (SI values, mixed units)")
+            .line("P, must stay >= 0", &mon.t, &mon.p)
             .hline("0", 0.0);
         save(fig, "lyapunov.svg")?;
     }

@@ -222,29 +222,45 @@ pub fn table(rows: &[CompareRow]) -> String {
     s
 }
 
-/// An overlay plot: `e1` and `u` of every controller, per joint, with the limit.
+/// A series peaking above this many times the median peak of its panel is clipped there.
+const CLIP_RATIO: f64 = 10.0;
+
+/// An overlay plot: `e1`, `|e1|` (log) and `u` of every controller, per joint, with the
+/// limit; a diverging controller's curves are clipped (legend: `(clipped)`).
 ///
 /// # Errors
 /// The I/O error of writing the file.
 pub fn write_overlay(rows: &[CompareRow], path: &Path) -> std::io::Result<()> {
     let n = rows.first().map_or(0, |r| r.result.log.dof);
     let mut fig = Figure::new("Comparison: tracking error and torque").xlabel("t (s)");
+    // Joints from 1 as in the paper; a diverging controller is clipped, not allowed to set
+    // the axis (it would flatten every other curve).
     for i in 0..n {
-        fig = fig.subplot(format!("e1_{i} (rad)"));
+        fig = fig.subplot(format!("e1_{} (rad)", i + 1));
         for r in rows {
             let log = &r.result.log;
             fig = fig.line(r.name.clone(), &log.t, &log.joint(&log.e1, i));
         }
+        fig = fig.clip_outliers(CLIP_RATIO);
     }
     for i in 0..n {
-        fig = fig.subplot(format!("u_{i} (N m)"));
+        fig = fig.log_subplot(format!("|e1_{}| (rad, log)", i + 1));
+        for r in rows {
+            let log = &r.result.log;
+            let abs: Vec<f64> = log.joint(&log.e1, i).iter().map(|e| e.abs()).collect();
+            fig = fig.line(r.name.clone(), &log.t, &abs);
+        }
+    }
+    for i in 0..n {
+        fig = fig.subplot(format!("u_{} (N m)", i + 1));
         for r in rows {
             let log = &r.result.log;
             fig = fig.line(r.name.clone(), &log.t, &log.joint(&log.u, i));
         }
         if let Some(l) = rows.first().and_then(|r| r.result.metrics.limit.get(i)) {
-            fig = fig.symmetric_bound(format!("limit_{i}"), *l);
+            fig = fig.symmetric_bound(format!("limit_{}", i + 1), *l);
         }
+        fig = fig.clip_outliers(CLIP_RATIO);
     }
     fig.write_svg(path)
 }

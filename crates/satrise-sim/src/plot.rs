@@ -5,7 +5,15 @@
 //! paper's eq. (14)), axis ticks with numbers and a legend. Non-finite samples break a line
 //! (they are skipped, never plotted or used for axis ranges); empty series and empty subplots
 //! are drawn as empty axes. Very long series are decimated per pixel column (first, min, max,
-//! last), which keeps files small without hiding spikes.
+//! last), which keeps files small without hiding spikes. Legends sit in a column right of the
+//! panels, never over the data. A subplot can have a logarithmic y axis
+//! ([`Figure::log_subplot`], for `|e1|` down to its steady state) and can keep an outlying
+//! series (a diverging baseline) from setting its range ([`Figure::clip_outliers`]).
+//!
+//! Kept hand-written rather than plotters: the figures need stacked panels on one time axis,
+//! per-pixel decimation, outside legends and clipped outliers in about 700 lines without a
+//! font dependency (plotters' SVG backend needs FreeType or a bundled font for its text
+//! metrics; the browser lays out this writer's text).
 //!
 //! # Example
 //! ```no_run
@@ -55,6 +63,68 @@ struct Subplot {
     ylabel: String,
     series: Vec<Series>,
     bounds: Vec<BoundLine>,
+    /// A log10 y axis (non-positive samples break the line).
+    log: bool,
+    /// Series whose peak |y| exceeds this many times the median peak do not set the range.
+    clip_ratio: Option<f64>,
+}
+
+/// The legend column's width for the longest entry of `subplots` (0 without entries).
+fn legend_width(subplots: &[Subplot]) -> f64 {
+    let longest = subplots
+        .iter()
+        .flat_map(|s| {
+            s.series
+                .iter()
+                .map(|x| x.name.chars().count())
+                .chain(s.bounds.iter().map(|b| b.name.chars().count()))
+        })
+        .max();
+    longest.map_or(0.0, |l| 64.0 + 7.5 * l as f64)
+}
+
+impl Subplot {
+    /// The subplot as drawn: log10 of the values on a log axis; outlying series (see
+    /// `clip_ratio`) marked `(clipped)` and left out of the range (`in_range` false).
+    fn for_display(&self) -> (Self, Vec<bool>) {
+        let mut shown = self.clone();
+        if self.log {
+            for s in &mut shown.series {
+                for y in &mut s.y {
+                    *y = if *y > 0.0 { y.log10() } else { f64::NAN };
+                }
+            }
+            for b in &mut shown.bounds {
+                for v in &mut b.values {
+                    *v = if *v > 0.0 { v.log10() } else { f64::NAN };
+                }
+            }
+        }
+        let mut in_range = vec![true; shown.series.len()];
+        if let Some(ratio) = self.clip_ratio {
+            let peaks: Vec<f64> = shown
+                .series
+                .iter()
+                .map(|s| {
+                    s.y.iter()
+                        .filter(|v| v.is_finite())
+                        .fold(0.0_f64, |m, v| m.max(v.abs()))
+                })
+                .collect();
+            let mut sorted: Vec<f64> = peaks.iter().copied().filter(|p| *p > 0.0).collect();
+            sorted.sort_by(f64::total_cmp);
+            if let Some(&median) = sorted.get(sorted.len().saturating_sub(1) / 2) {
+                for ((s, keep), peak) in shown.series.iter_mut().zip(&mut in_range).zip(&peaks) {
+                    let finite = s.y.iter().all(|v| v.is_finite());
+                    if *peak > ratio * median || !finite {
+                        *keep = false;
+                        s.name.push_str(" (clipped)");
+                    }
+                }
+            }
+        }
+        (shown, in_range)
+    }
 }
 
 /// A figure of vertically stacked subplots sharing the time axis; build it with the chained
@@ -321,6 +391,28 @@ impl Figure {
         self
     }
 
+    /// Starts a new subplot whose y axis is logarithmic (decades; samples <= 0 break the
+    /// line), e.g. `|e1|` to see the steady-state error under the transient.
+    #[must_use]
+    pub fn log_subplot(mut self, ylabel: impl Into<String>) -> Self {
+        self.subplots.push(Subplot {
+            ylabel: ylabel.into(),
+            log: true,
+            ..Subplot::default()
+        });
+        self
+    }
+
+    /// In the current subplot, a series whose peak `|y|` exceeds `ratio` times the median
+    /// peak of its series (or that has a NaN or infinity) does not set the y range: it is
+    /// clipped at the panel's edge and its legend entry says `(clipped)`. A diverging
+    /// baseline then leaves the others readable.
+    #[must_use]
+    pub fn clip_outliers(mut self, ratio: f64) -> Self {
+        self.with_current(|s| s.clip_ratio = Some(ratio));
+        self
+    }
+
     /// Applies `f` to the most recent subplot, creating one if there is none.
     fn with_current(&mut self, f: impl FnOnce(&mut Subplot)) {
         if let Some(sub) = self.subplots.last_mut() {
@@ -406,13 +498,18 @@ impl Figure {
         } else {
             self.subplots.iter().collect()
         };
-        for (k, sub) in panels.iter().enumerate() {
+        let legend = legend_width(&self.subplots);
+        for (k, raw) in panels.iter().enumerate() {
             let top = TITLE_HEIGHT + k as f64 * self.subplot_height;
-            let (ymin, ymax) = usable_range(
+            let (sub, in_range) = raw.for_display();
+            let sub = &sub;
+            let (mut ymin, mut ymax) = usable_range(
                 finite_range(
                     sub.series
                         .iter()
-                        .flat_map(|s| {
+                        .zip(&in_range)
+                        .filter(|(_, keep)| **keep)
+                        .flat_map(|(s, _)| {
                             s.t.iter()
                                 .zip(s.y.iter())
                                 .filter(|(t, _)| t.is_finite())
@@ -420,12 +517,17 @@ impl Figure {
                         })
                         .chain(sub.bounds.iter().flat_map(|b| b.values.iter().copied())),
                 ),
-                0.05,
+                if sub.log { 0.0 } else { 0.05 },
             );
+            if sub.log {
+                // Whole decades.
+                ymin = ymin.floor();
+                ymax = ymax.ceil().max(ymin + 1.0);
+            }
             let frame = Frame {
                 x0: MARGIN_LEFT,
                 y0: top + PANEL_GAP / 2.0,
-                w: width - MARGIN_LEFT - MARGIN_RIGHT,
+                w: width - MARGIN_LEFT - MARGIN_RIGHT - legend,
                 h: self.subplot_height - PANEL_GAP,
                 tmin,
                 tmax,
@@ -445,7 +547,7 @@ impl Figure {
         let _ = writeln!(
             svg,
             r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
-            MARGIN_LEFT + (width - MARGIN_LEFT - MARGIN_RIGHT) / 2.0,
+            MARGIN_LEFT + (width - MARGIN_LEFT - MARGIN_RIGHT - legend) / 2.0,
             height - 10.0,
             escape(&self.xlabel)
         );
@@ -480,17 +582,34 @@ fn write_panel(
         r#"<clipPath id="clip{index}"><rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}"/></clipPath>"#,
         f.x0, f.y0, f.w, f.h
     );
-    // Grid and ticks.
-    let (yticks, ydec) = ticks(f.ymin, f.ymax, (f.h / 40.0).clamp(2.0, 8.0));
+    // Grid and ticks (on a log axis: decades, at most 8 labelled).
+    let (yticks, ydec) = if sub.log {
+        let decades = (f.ymax - f.ymin).round().max(1.0);
+        let every = (decades / 8.0).ceil().max(1.0);
+        let mut v = Vec::new();
+        let mut k = f.ymin;
+        while k <= f.ymax + 1e-9 {
+            v.push(k);
+            k += every;
+        }
+        (v, 0)
+    } else {
+        ticks(f.ymin, f.ymax, (f.h / 40.0).clamp(2.0, 8.0))
+    };
     for &v in &yticks {
         let y = f.py(v);
+        let label = if sub.log {
+            format!("1e{v:.0}")
+        } else {
+            tick_label(v, ydec)
+        };
         let _ = writeln!(
             svg,
             r##"<line x1="{:.2}" y1="{y:.2}" x2="{x1:.2}" y2="{y:.2}" stroke="#e0e0e0"/><text x="{:.2}" y="{:.2}" text-anchor="end">{}</text>"##,
             f.x0,
             f.x0 - 6.0,
             y + 4.0,
-            tick_label(v, ydec)
+            label
         );
     }
     for &v in xticks {
@@ -540,7 +659,7 @@ fn write_panel(
     svg.push_str("</g>\n");
 }
 
-/// Draws the legend of one subplot in its top-right corner.
+/// Draws the legend of one subplot right of its panel, off the data.
 fn write_legend(svg: &mut String, frame: &Frame, sub: &Subplot) {
     let x1 = frame.x0 + frame.w;
     let entries: Vec<(&str, &str, bool)> = sub
@@ -562,8 +681,8 @@ fn write_legend(svg: &mut String, frame: &Frame, sub: &Subplot) {
             .unwrap_or(0);
         let lw = 44.0 + 7.5 * longest as f64;
         let lh = 6.0 + 16.0 * entries.len() as f64;
-        let lx = x1 - lw - 8.0;
-        let ly = frame.y0 + 8.0;
+        let lx = x1 + 10.0;
+        let ly = frame.y0;
         let _ = writeln!(
             svg,
             r##"<g class="legend"><rect x="{lx:.2}" y="{ly:.2}" width="{lw:.2}" height="{lh:.2}" fill="white" fill-opacity="0.85" stroke="#999999"/>"##
