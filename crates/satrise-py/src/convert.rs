@@ -30,7 +30,10 @@ pub fn shape_text(shape: &[usize]) -> String {
 }
 
 /// `obj` as a float64 array, refusing non-numeric dtypes.
-fn float_array<'py>(
+///
+/// # Errors
+/// `InputError` for an input that is not an array of real numbers.
+pub fn float_array<'py>(
     py: Python<'py>,
     obj: &Bound<'py, PyAny>,
     name: &str,

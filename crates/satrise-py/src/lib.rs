@@ -7,8 +7,8 @@
 //! Design goals: NumPy in and out; every input checked (shape, dtype, finiteness) before it
 //! reaches Rust, so no input can panic; typed exceptions rooted at `SatriseError` (see
 //! [`errors`]); simulations and sweeps run with the GIL released, sweeps in parallel with
-//! rayon. Out of scope: custom Python plants inside the simulator (the plants are the
-//! simulator's own; a Python `Controller` can be stepped against any model).
+//! rayon. A plant written in Python (the user's own model) runs in the same loop through
+//! [`own_model`], one callback per term and step.
 #![allow(clippy::needless_pass_by_value)] // pyo3 extracts arguments by value
 
 pub mod compare;
@@ -17,6 +17,7 @@ pub mod convert;
 pub mod errors;
 pub mod gains;
 pub mod interrupt;
+pub mod own_model;
 pub mod plants;
 pub mod scenario;
 pub mod simulate;
@@ -45,6 +46,7 @@ fn _satrise(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<simulate::SimResult>()?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(own_model::simulate_model, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::cli_main, m)?)?;
     m.add_function(wrap_pyfunction!(tune::tune, m)?)?;
     m.add_class::<compare::Comparison>()?;

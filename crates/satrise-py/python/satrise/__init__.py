@@ -131,6 +131,8 @@ def simulate(
     *,
     gains: Optional[Gains] = None,
     progress: Any = None,
+    plant: Any = None,
+    reference: Any = None,
     **overrides: Any,
 ) -> SimResult:
     """Runs a scenario and returns its :class:`SimResult` (the run releases the GIL).
@@ -147,6 +149,25 @@ def simulate(
     progress : None, True, callable or tqdm bar, optional
         True for a line on stderr, a callable ``progress(done, total)`` or a tqdm bar
         (``update(n)``), in samples.
+    plant : object, dict or tuple, optional
+        A model of one's own instead of a scenario (docs/own-robot.md): an object with
+        methods ``mass_matrix(q) -> (n, n)``, ``mass_matrix_dot(q, qdot) -> (n, n)`` and
+        ``forward_dynamics(q, qdot, tau) -> (n,)``, a dict of those three callables, or a
+        tuple of them. It is both the simulated plant (RK4) and the controller's model; it
+        needs ``gains`` (``n = gains.dof``) and ``reference``, and takes only the overrides
+        ``simulation.duration`` (default 20), ``simulation.period`` (0.001),
+        ``simulation.substeps`` (1), ``simulation.q0``, ``simulation.qdot0`` (zeros),
+        ``simulation.decimation`` (1) and ``controller.law``. No disturbance is added and
+        the Lyapunov monitor is off (``monitor`` is None). Each sample calls back into
+        Python about 6 times (``M``, ``Mdot``, ``reference`` once, ``forward_dynamics`` four
+        times per RK4 step); the cost is measured in docs/own-robot.md. An exception a
+        callback raises stops the run and is raised with its traceback.
+    reference : callable or tuple, optional
+        With ``plant``: ``reference(t)`` returning rows ``[qd, qd_dot]`` (shape ``(2, n)``;
+        up to 5 rows, the next ones the 2nd to 4th derivatives), or a table ``(t, qd)`` or
+        ``(t, qd, qd_dot)`` (``t`` of shape (k,), increasing, covering the run; ``qd`` of
+        shape (k, n)), interpolated linearly, the velocities by central differences when
+        not given.
     **overrides
         Dotted keys of the scenario, ``**{"controller.beta": 3.0}`` or ``controller__beta=3.0``;
         an override of None removes the key.
@@ -162,7 +183,10 @@ def simulate(
         A scenario that cannot be built or is over budget (``UrdfError`` for a URDF that
         cannot be loaded).
     InputError
-        ``gains`` together with an override of the same gain.
+        ``gains`` together with an override of the same gain; with ``plant``, a missing
+        method, an override that does not apply or a bad reference.
+    ShapeError
+        With ``plant``, a callback returning the wrong shape.
     SimulationError
         A run that fails (with ``.t`` and ``.signal``).
     KeyboardInterrupt
@@ -176,6 +200,12 @@ def simulate(
     >>> r.metrics["bound_violations"]
     0
     """
+    if plant is not None:
+        from satrise._own_model import simulate_own
+
+        return simulate_own(scenario, plant, reference, gains, progress, overrides)
+    if reference is not None:
+        raise InputError("reference= needs plant= (a scenario has its own [trajectory])")
     if gains is not None:
         overrides = {**_gain_overrides(gains, overrides), **overrides}
     return _native_simulate(scenario, progress=progress, **overrides)

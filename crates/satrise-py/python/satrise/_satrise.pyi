@@ -37,6 +37,7 @@ __all__ = [
     "UrdfRobot",
     "SimResult",
     "simulate",
+    "simulate_model",
     "sweep",
     "cli_main",
     "tune",
@@ -377,6 +378,22 @@ def sweep(
     progress: _Progress = None,
     logs: bool = False,
 ) -> dict[str, npt.NDArray[Any]]: ...
+def simulate_model(
+    mass_matrix: Callable[..., Any],
+    mass_matrix_dot: Callable[..., Any],
+    forward_dynamics: Callable[..., Any],
+    reference: Any,
+    gains: Gains,
+    *,
+    duration: float = 20.0,
+    period: float = 0.001,
+    substeps: int = 1,
+    q0: Optional[npt.ArrayLike] = None,
+    qdot0: Optional[npt.ArrayLike] = None,
+    law: str = "derived",
+    decimation: int = 1,
+    progress: _Progress = None,
+) -> SimResult: ...
 def cli_main(args: Sequence[str]) -> tuple[int, str, str]: ...
 def tune(
     scenario: _Scenario = None,
