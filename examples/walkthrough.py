@@ -25,23 +25,30 @@ out_dir.mkdir(parents=True, exist_ok=True)
 # %% [markdown]
 # ## 1. Design gains from the torque limits and the plant bounds
 # `m_lower` bounds the eigenvalues of M(q) from below; zeta_Nd1 and zeta_Nd2 bound the
-# lumped uncertainty and its derivative (eq. 22).
+# lumped uncertainty Nd and its derivative (eq. 22) along the desired trajectory. Guessing
+# them is how a design fails its own check: take them from the scenario instead. Nd depends
+# only on the trajectory and the disturbance, not on the gains, so one run with any gains
+# measures them (its Lyapunov monitor reports the maxima of ||Nd|| and ||Nd'||); a 20 %
+# margin covers what the samples miss.
 
 # %%
 arm = satrise.TwoLinkArm()
 qs = np.random.default_rng(0).uniform(-np.pi, np.pi, size=(200, 2))
 m_lower = min(np.linalg.eigvalsh(arm.mass_matrix(q)).min() for q in qs)
-design = satrise.design_gains([30.0, 8.0], m_lower=m_lower, zeta_nd1=6.0, zeta_nd2=40.0)
+probe = satrise.simulate(**{"simulation.duration": 8.0}).monitor
+zeta_nd1, zeta_nd2 = 1.2 * probe["zeta_nd1"], 1.2 * probe["zeta_nd2"]
+print(f"measured along the run: ||Nd|| <= {probe['zeta_nd1']:.3f}, ||Nd'|| <= {probe['zeta_nd2']:.3f}")
+design = satrise.design_gains([30.0, 8.0], m_lower=m_lower, zeta_nd1=zeta_nd1, zeta_nd2=zeta_nd2)
 print(design)
 
 # %% [markdown]
 # ## 2. Check conditions (25)-(26) for the designed gains, and for hand-picked ones
 
 # %%
-report = satrise.check_conditions(design.gains, m_lower=m_lower, zeta_nd1=6.0, zeta_nd2=40.0, zeta=design.zeta)
+report = satrise.check_conditions(design.gains, m_lower=m_lower, zeta_nd1=zeta_nd1, zeta_nd2=zeta_nd2, zeta=design.zeta)
 assert report.all_hold
 hand = satrise.Gains(4.0, 1.0, 20.0, [30.0, 8.0], 20.0, 2.0)
-print(satrise.check_conditions(hand, m_lower=m_lower, zeta_nd1=6.0, zeta_nd2=40.0, zeta=design.zeta))
+print(satrise.check_conditions(hand, m_lower=m_lower, zeta_nd1=zeta_nd1, zeta_nd2=zeta_nd2, zeta=design.zeta))
 
 # %% [markdown]
 # ## 3. Can the paper's Lyapunov function decrease for these gains?
@@ -81,6 +88,10 @@ result = satrise.simulate(
 )
 print(result)
 print(result.summary("walkthrough"))
+# The run's own check of (25)-(26), against the bounds measured along it, holds: the design
+# used those bounds (with margin). (With guessed bounds below the measured ones, (26) fails
+# here although the designer said it held.)
+assert result.monitor["conditions"].all_hold, result.monitor["conditions"]
 
 # %% [markdown]
 # ## 6. A small sweep over beta (parallel, in Rust)
