@@ -109,4 +109,5 @@ pub type SSatRise<T, const N: usize> = SatRise<T, nalgebra::Const<N>>;
 
 /// A controller whose number of joints is chosen at run time (feature `alloc`).
 #[cfg(feature = "alloc")]
+#[cfg_attr(docsrs, doc(cfg(feature = "alloc")))]
 pub type DSatRise<T> = SatRise<T, nalgebra::Dyn>;
