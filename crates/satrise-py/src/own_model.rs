@@ -464,6 +464,15 @@ fn table(
 ///     Whatever a callback raised, with its traceback.
 /// KeyboardInterrupt
 ///     On Ctrl-C.
+///
+/// Examples
+/// --------
+/// >>> arm = satrise.TwoLinkArm()
+/// >>> g = satrise.Gains(6.0, 1.0, 40.0, [30.0, 8.0], 40.0, 26.0)
+/// >>> r = satrise._satrise.simulate_model(arm.mass_matrix, arm.mass_matrix_dot,
+/// ...     arm.forward_dynamics, lambda t: np.zeros((2, 2)), g, duration=0.1)
+/// >>> r.u.shape
+/// (101, 2)
 #[pyfunction]
 #[allow(
     clippy::missing_errors_doc, // numpydoc: the Raises section

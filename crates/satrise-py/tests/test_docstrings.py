@@ -16,6 +16,7 @@ import satrise
 DOCUMENTED: list[Any] = [
     satrise.simulate,
     satrise._satrise.simulate,
+    satrise._satrise.simulate_model,
     satrise.sweep,
     satrise.compare,
     satrise.check_conditions,

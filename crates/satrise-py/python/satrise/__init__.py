@@ -199,6 +199,10 @@ def simulate(
     >>> r = satrise.simulate(gains=g, **{"simulation.duration": 0.5})
     >>> r.metrics["bound_violations"]
     0
+    >>> own = satrise.simulate(plant=satrise.TwoLinkArm(), reference=lambda t: np.zeros((2, 2)),
+    ...                        gains=g, **{"simulation.duration": 0.5})
+    >>> own.u.shape, own.monitor is None
+    ((501, 2), True)
     """
     if plant is not None:
         from satrise._own_model import simulate_own
