@@ -10,10 +10,11 @@
 //! ([`Figure::log_subplot`], for `|e1|` down to its steady state) and can keep an outlying
 //! series (a diverging baseline) from setting its range ([`Figure::clip_outliers`]).
 //!
-//! Kept hand-written rather than plotters: the figures need stacked panels on one time axis,
-//! per-pixel decimation, outside legends and clipped outliers in about 700 lines without a
-//! font dependency (plotters' SVG backend needs FreeType or a bundled font for its text
-//! metrics; the browser lays out this writer's text).
+//! Kept hand-written rather than plotters (not rebuilt on plotters for a side-by-side here):
+//! the figures need stacked panels on one time axis, per-pixel decimation, outside legends and
+//! clipped outliers, about 700 lines with no font dependency, where plotters' default text
+//! layout needs FreeType (see the `cmaes` note in Cargo.toml); the viewer lays out this
+//! writer's text.
 //!
 //! # Example
 //! ```no_run
