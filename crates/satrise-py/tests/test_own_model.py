@@ -196,3 +196,12 @@ def test_ctrl_c_stops_a_python_plant_run():
         # 2,000 s: minutes of callbacks, unless Ctrl-C stops it.
         satrise.simulate(plant=Slow(), reference=sine_reference, gains=GAINS,
                          **{"simulation.duration": 2000.0, "simulation.decimation": 1000})
+
+
+def test_a_plant_table_is_still_a_scenario_override():
+    """``plant={...}`` without the model's methods is the scenario's [plant] table."""
+    r = satrise.simulate(**{"plant": {"kind": "pendulum", "length": 0.5, "mass": 1.0},
+                            "controller.gamma1": [5.0], "trajectory.joints": [{"kind": "sine", "amplitude": 0.3, "omega": 1.0}],
+                            "disturbance.joints": [[]], "simulation.q0": [0.0], "simulation.qdot0": [0.0],
+                            "simulation.duration": 0.2})
+    assert r.dof == 1 and r.monitor is not None

@@ -153,7 +153,8 @@ def simulate(
         A model of one's own instead of a scenario (docs/own-robot.md): an object with
         methods ``mass_matrix(q) -> (n, n)``, ``mass_matrix_dot(q, qdot) -> (n, n)`` and
         ``forward_dynamics(q, qdot, tau) -> (n,)``, a dict of those three callables, or a
-        tuple of them. It is both the simulated plant (RK4) and the controller's model; it
+        tuple of them (a dict with none of these keys is the scenario's ``[plant]`` table,
+        an override as before). It is both the simulated plant (RK4) and the controller's model; it
         needs ``gains`` (``n = gains.dof``) and ``reference``, and takes only the overrides
         ``simulation.duration`` (default 20), ``simulation.period`` (0.001),
         ``simulation.substeps`` (1), ``simulation.q0``, ``simulation.qdot0`` (zeros),
@@ -204,10 +205,14 @@ def simulate(
     >>> own.u.shape, own.monitor is None
     ((501, 2), True)
     """
-    if plant is not None:
-        from satrise._own_model import simulate_own
+    from satrise import _own_model
 
-        return simulate_own(scenario, plant, reference, gains, progress, overrides)
+    if isinstance(plant, Mapping) and not any(k in plant for k in _own_model.METHODS):
+        # A dict without the model's methods is the scenario's [plant] table, as before.
+        overrides = {"plant": plant, **overrides}
+        plant = None
+    if plant is not None:
+        return _own_model.simulate_own(scenario, plant, reference, gains, progress, overrides)
     if reference is not None:
         raise InputError("reference= needs plant= (a scenario has its own [trajectory])")
     if gains is not None:

@@ -9,7 +9,7 @@ from typing import Any
 
 from satrise._satrise import Gains, InputError, SimResult, simulate_model
 
-_METHODS = ("mass_matrix", "mass_matrix_dot", "forward_dynamics")
+METHODS = ("mass_matrix", "mass_matrix_dot", "forward_dynamics")
 
 # The dotted keys a run of one's own model takes (the rest of a scenario describes the
 # simulator's own plants, trajectories and disturbances).
@@ -35,7 +35,7 @@ def plant_callables(plant: Any) -> tuple[Any, Any, Any]:
             )
         return plant[0], plant[1], plant[2]
     found = []
-    for name in _METHODS:
+    for name in METHODS:
         f = plant.get(name) if isinstance(plant, Mapping) else getattr(plant, name, None)
         if f is None:
             raise InputError(
