@@ -13,7 +13,7 @@ use core::ptr::{addr_of, addr_of_mut};
 
 use cortex_m_rt::entry;
 use nalgebra::{Matrix2, Vector2};
-use satrise_core::{Gains, Law, Sample, SSatRise, SatRise};
+use satrise_core::{Gains, Law, SSatRise, Sample, SatRise};
 
 /// Control period, s (1 kHz).
 const DT: f32 = 1e-3;
@@ -73,14 +73,7 @@ fn control_step(ctrl: &mut SSatRise<f32, 2>, k: u32) {
 #[entry]
 fn main() -> ! {
     // |u_1| <= 30 N m, |u_2| <= 8 N m whatever happens.
-    let Ok(gains) = Gains::new(
-        6.0_f32,
-        1.0,
-        40.0,
-        Vector2::new(30.0, 8.0),
-        40.0,
-        26.0,
-    ) else {
+    let Ok(gains) = Gains::new(6.0_f32, 1.0, 40.0, Vector2::new(30.0, 8.0), 40.0, 26.0) else {
         loop {}
     };
     let mut ctrl: SSatRise<f32, 2> = SatRise::new(gains, Law::Derived);
@@ -88,12 +81,12 @@ fn main() -> ! {
     loop {
         control_step(&mut ctrl, k);
         k = k.wrapping_add(1);
-        cortex_m_rt_wait();
+        wait_for_tick();
     }
 }
 
 /// Where a board waits for its timer interrupt (`wfi`); a spin hint here.
-fn cortex_m_rt_wait() {
+fn wait_for_tick() {
     core::hint::spin_loop();
 }
 
