@@ -82,7 +82,7 @@ fn silently_accepted_values_are_errors_naming_their_key() {
         (
             "substeps in continuous mode",
             "mode = \"sampled\" ",
-            "mode = \"continuous\"\ndecimation = 1\n",
+            "mode = \"continuous\"\n", // decimation = 1 is in the default scenario
             "simulation.substeps",
         ),
         (
