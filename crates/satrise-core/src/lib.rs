@@ -78,6 +78,7 @@ extern crate std;
 
 pub use nalgebra;
 
+pub mod authors;
 pub mod baselines;
 pub mod conditions;
 pub mod controller;
@@ -91,6 +92,7 @@ pub mod math;
 pub mod ripple;
 pub mod spd;
 
+pub use authors::{Authors2014, Authors2014Gains, Authors2014Signals};
 pub use baselines::{
     AntiWindup, BaselineSample, ComputedTorque, ComputedTorqueSignals, PdFeedforward, PdGains,
     PdSignals, Rise, RiseGains, RiseSignals, SaturatedPd,
