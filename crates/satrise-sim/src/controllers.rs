@@ -4,8 +4,8 @@
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, Dyn, OMatrix, OVector};
 use satrise_core::{
-    BaselineSample, ComputedTorque, Error, GainError, Gains, Mode, PdFeedforward, PdGains, Rise,
-    Sample, SatRise, SaturatedPd,
+    Authors2014, Authors2014Gains, BaselineSample, ComputedTorque, Error, GainError, Gains, Mode,
+    PdFeedforward, PdGains, Rise, Sample, SatRise, SaturatedPd, State,
 };
 
 /// Everything a controller may read at one sample (all vectors length n). The simulator fills
@@ -70,6 +70,9 @@ where
     SaturatedPd(SaturatedPd<f64, D>),
     /// Computed torque with the model, clamped.
     ComputedTorque(ComputedTorque<f64, D>),
+    /// The law of the authors' own Simulink simulation (TAC 2014), see
+    /// [`satrise_core::authors`].
+    Authors2014(Authors2014<f64, D>),
 }
 
 /// `v` at dimension `d` (the lengths agree: `d` was read off the same controller).
@@ -141,6 +144,20 @@ where
                 pd_gains(c.gains(), d)?,
                 resized(c.limit(), d),
             )?),
+            Self::Authors2014(c) => {
+                let g = c.gains();
+                AnyController::Authors2014(Authors2014::new(Authors2014Gains::new(
+                    g.alpha1(),
+                    g.alpha2(),
+                    g.alpha3(),
+                    g.beta(),
+                    g.ks(),
+                    resized(g.gamma1(), d),
+                    resized(g.gamma2(), d),
+                    g.v_limit(),
+                    g.ef_limit(),
+                )?))
+            }
         })
     }
 
@@ -158,6 +175,7 @@ where
             Self::PdFeedforward(_) => "pd_feedforward",
             Self::SaturatedPd(_) => "saturated_pd",
             Self::ComputedTorque(_) => "computed_torque",
+            Self::Authors2014(_) => "satrise_authors_2014",
         }
     }
 
@@ -169,13 +187,14 @@ where
             Self::PdFeedforward(c) => c.dof(),
             Self::SaturatedPd(c) => c.dof(),
             Self::ComputedTorque(c) => c.dof(),
+            Self::Authors2014(c) => c.dof(),
         }
     }
 
     /// The model terms it reads.
     pub fn needs(&self) -> Needs {
         match self {
-            Self::SatRise(_) => Needs {
+            Self::SatRise(_) | Self::Authors2014(_) => Needs {
                 inertia: true,
                 ..Needs::default()
             },
@@ -204,6 +223,7 @@ where
             Self::PdFeedforward(c) => c.reset(),
             Self::SaturatedPd(c) => c.reset(),
             Self::ComputedTorque(c) => c.reset(),
+            Self::Authors2014(c) => c.reset(),
         }
     }
 
@@ -215,6 +235,7 @@ where
             Self::PdFeedforward(c) => c.mode(),
             Self::SaturatedPd(c) => c.mode(),
             Self::ComputedTorque(c) => c.mode(),
+            Self::Authors2014(c) => c.mode(),
         }
     }
 
@@ -227,6 +248,8 @@ where
             Self::PdFeedforward(c) => Some(c.limit()),
             Self::SaturatedPd(c) => Some(c.limit()),
             Self::ComputedTorque(c) => Some(c.limit()),
+            // |u_i| <= gamma1_i Tanh(v_limit) < gamma1_i.
+            Self::Authors2014(c) => Some(c.gains().gamma1()),
         }
     }
 
@@ -281,6 +304,18 @@ where
                 let sig = ctrl.update(&base, dt)?;
                 (&sig.u_commanded, &sig.u)
             }
+            Self::Authors2014(ctrl) => {
+                let s = Sample {
+                    q: input.q,
+                    q_dot: input.q_dot,
+                    qd: input.qd,
+                    qd_dot: input.qd_dot,
+                    m: input.m,
+                    m_dot: input.m_dot,
+                };
+                let sig = ctrl.update(&s, dt)?;
+                (&sig.u, &sig.u)
+            }
         };
         commanded.copy_from(c);
         output.copy_from(u);
@@ -300,6 +335,62 @@ where
     pub fn satrise_mut(&mut self) -> Option<&mut SatRise<f64, D>> {
         match self {
             Self::SatRise(c) => Some(c),
+            _ => None,
+        }
+    }
+
+    /// Whether continuous mode can integrate this controller's state with the plant
+    /// (saturated RISE and the authors' law).
+    pub fn integrates_continuously(&self) -> bool {
+        matches!(self, Self::SatRise(_) | Self::Authors2014(_))
+    }
+
+    /// Whether its continuous state is kept in `[-1, 1]` after each step (saturated RISE's
+    /// `(w, s)`); the authors' integrators of `v`, `ef` are not limited.
+    pub fn clamps_continuous_state(&self) -> bool {
+        matches!(self, Self::SatRise(_))
+    }
+
+    /// The continuous right-hand side of the controller state at `state` into `out`; returns
+    /// the torque. `None` for a controller without a continuous form.
+    ///
+    /// # Errors
+    /// The controller's typed [`Error`].
+    pub fn continuous_derivative(
+        &mut self,
+        state: &State<f64, D>,
+        sample: &Sample<'_, f64, D>,
+        out: &mut State<f64, D>,
+    ) -> Option<Result<&OVector<f64, D>, Error>> {
+        match self {
+            Self::SatRise(c) => Some(c.derivative(state, sample, out).map(|s| &s.u)),
+            Self::Authors2014(c) => Some(c.derivative(state, sample, out).map(|s| &s.u)),
+            _ => None,
+        }
+    }
+
+    /// Replaces the continuous controller state (no-op for controllers without one).
+    ///
+    /// # Errors
+    /// The controller's typed [`Error`].
+    pub fn set_continuous_state(&mut self, state: &State<f64, D>) -> Result<(), Error> {
+        match self {
+            Self::SatRise(c) => c.set_state(state),
+            Self::Authors2014(c) => c.set_state(state),
+            _ => Ok(()),
+        }
+    }
+
+    /// What the log's `e2`, `w`, `s` columns hold: saturated RISE's `e2` and state
+    /// `(w, s) = (Tanh(v), Tanh(ef))`; for the authors' law `e2` and
+    /// `(Tanh(sat(v)), Tanh(sat(ef)))`, the same quantities. `None` for the baselines.
+    pub fn logged_state(&self) -> Option<(&OVector<f64, D>, &OVector<f64, D>, &OVector<f64, D>)> {
+        match self {
+            Self::SatRise(c) => Some((&c.signals().e2, &c.state().w, &c.state().s)),
+            Self::Authors2014(c) => {
+                let s = c.signals();
+                Some((&s.e2, &s.tanh_v, &s.tanh_ef))
+            }
             _ => None,
         }
     }

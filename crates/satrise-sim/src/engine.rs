@@ -585,7 +585,7 @@ where
                 problem: NOT_FINITE,
             });
         }
-        if let (true, Some(controller)) = (setup.continuous, self.controller.satrise_mut()) {
+        if setup.continuous && self.controller.integrates_continuously() {
             Self::model_terms_no_sensor(self.sim, p, &x.q, &x.qdot, t);
             p.state.w.copy_from(&x.w);
             p.state.s.copy_from(&x.s);
@@ -597,10 +597,13 @@ where
                 m: &p.m,
                 m_dot: &p.m_dot,
             };
-            let sig = controller
-                .derivative(&p.state, &sample, &mut p.deriv)
-                .map_err(|source| SimError::Controller { t, source })?;
-            p.tau.copy_from(&sig.u);
+            if let Some(u) = self
+                .controller
+                .continuous_derivative(&p.state, &sample, &mut p.deriv)
+            {
+                let u = u.map_err(|source| SimError::Controller { t, source })?;
+                p.tau.copy_from(u);
+            }
             clamp_torque(&mut p.tau, setup.limit);
             dx.w.copy_from(&p.deriv.w);
             dx.s.copy_from(&p.deriv.s);
@@ -666,7 +669,7 @@ where
         let p = &mut lp.p;
         if setup.continuous {
             Self::model_terms_no_sensor(self.sim, p, &lp.x.q, &lp.x.qdot, t);
-            if let Some(sat) = self.controller.satrise_mut() {
+            if self.controller.integrates_continuously() {
                 let sample = Sample {
                     q: &p.q_meas,
                     q_dot: &p.qdot_meas,
@@ -677,13 +680,17 @@ where
                 };
                 p.state.w.copy_from(&lp.x.w);
                 p.state.s.copy_from(&lp.x.s);
-                sat.set_state(&p.state)
+                self.controller
+                    .set_continuous_state(&p.state)
                     .map_err(|source| SimError::Controller { t, source })?;
-                let sig = sat
-                    .derivative(&p.state, &sample, &mut p.deriv)
-                    .map_err(|source| SimError::Controller { t, source })?;
-                p.commanded.copy_from(&sig.u);
-                p.tau.copy_from(&sig.u);
+                if let Some(u) =
+                    self.controller
+                        .continuous_derivative(&p.state, &sample, &mut p.deriv)
+                {
+                    let u = u.map_err(|source| SimError::Controller { t, source })?;
+                    p.commanded.copy_from(u);
+                    p.tau.copy_from(u);
+                }
             }
         } else {
             let needs = self.controller.needs();
@@ -773,12 +780,8 @@ where
         metrics.observe(t, p.e1.as_slice(), p.commanded.as_slice(), p.tau.as_slice());
         if k % setup.decimation == 0 {
             let zero = lp.zero.as_slice();
-            let (e2, w, s): (&[f64], &[f64], &[f64]) = match self.controller.satrise() {
-                Some(c) => (
-                    c.signals().e2.as_slice(),
-                    c.state().w.as_slice(),
-                    c.state().s.as_slice(),
-                ),
+            let (e2, w, s): (&[f64], &[f64], &[f64]) = match self.controller.logged_state() {
+                Some((e2, w, s)) => (e2.as_slice(), w.as_slice(), s.as_slice()),
                 None => (zero, zero, zero),
             };
             let row = LogRow {
@@ -842,7 +845,7 @@ where
             k1_ready = false;
             self.rk4_step(lp, setup, tj)?;
         }
-        if setup.continuous {
+        if setup.continuous && self.controller.clamps_continuous_state() {
             lp.x.w.apply(|v| *v = v.clamp(-1.0, 1.0));
             lp.x.s.apply(|v| *v = v.clamp(-1.0, 1.0));
         }

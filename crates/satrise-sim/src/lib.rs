@@ -54,3 +54,4 @@ pub mod smoothness;
 pub mod sublevel;
 pub mod trajectory;
 pub mod tune;
+pub mod whole_start;

@@ -365,10 +365,11 @@ impl<'a, P: Plant, Mo: Plant, Di: Disturbance + ?Sized> Simulation<'a, P, Mo, Di
                 "period/step must be finite, > 0 and <= duration, and substeps >= 1".into(),
             ));
         }
-        if matches!(options.mode, ControlMode::Continuous { .. }) && controller.satrise().is_none()
+        if matches!(options.mode, ControlMode::Continuous { .. })
+            && !controller.integrates_continuously()
         {
             return Err(SimError::Invalid(format!(
-                "continuous mode integrates the saturated RISE state; use the sampled mode for {}",
+                "continuous mode integrates the saturated RISE state (or the authors' law's); use the sampled mode for {}",
                 controller.name()
             )));
         }

@@ -135,7 +135,7 @@ impl SmoothSine {
 }
 
 /// `s(t) = 1 - exp(-c t^3)` and its first four derivatives (`0` for `t <= 0`, `1` for `None`).
-fn start_factor(rate: Option<f64>, t: f64) -> Derivatives {
+pub(crate) fn start_factor(rate: Option<f64>, t: f64) -> Derivatives {
     let Some(c) = rate else {
         return [1.0, 0.0, 0.0, 0.0, 0.0];
     };
@@ -244,6 +244,9 @@ pub enum JointSpec {
     Sine(SmoothSine),
     /// Rest-to-rest C4 polynomial move.
     PointToPoint(PointToPoint),
+    /// A sinusoid plus offset with the start factor on the whole reference, in rad or
+    /// degrees ([`crate::whole_start`]).
+    WholeStart(crate::whole_start::WholeStartSine),
 }
 
 impl JointSpec {
@@ -253,6 +256,7 @@ impl JointSpec {
             Self::Constant(c) => [*c, 0.0, 0.0, 0.0, 0.0],
             Self::Sine(s) => s.derivatives(t),
             Self::PointToPoint(p) => p.derivatives(t),
+            Self::WholeStart(w) => w.derivatives(t),
         }
     }
 }

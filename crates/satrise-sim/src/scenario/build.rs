@@ -6,14 +6,14 @@ use std::path::Path;
 
 use nalgebra::{DVector, Dyn};
 use satrise_core::{
-    AntiWindup, ComputedTorque, DSatRise, Gains, Law, PdFeedforward, PdGains, Rise, RiseGains,
-    SaturatedPd,
+    AntiWindup, Authors2014, Authors2014Gains, ComputedTorque, DSatRise, Gains, Law, PdFeedforward,
+    PdGains, Rise, RiseGains, SaturatedPd,
 };
 
 use super::ScenarioError;
 use super::spec::{
-    ControllerKind, ControllerSpec, EngineSpec, JointTrajectorySpec, LawSpec, ModeSpec, PerJoint,
-    PlantSpec, Scenario, TermSpec, VelocitySpec,
+    AngleUnit, ControllerKind, ControllerSpec, EngineSpec, JointTrajectorySpec, LawSpec, ModeSpec,
+    PerJoint, PlantSpec, Scenario, StartOn, TermSpec, VelocitySpec,
 };
 use crate::any_plant::{AnyPlant, ScaledModel};
 use crate::controllers::AnyController;
@@ -29,6 +29,7 @@ use crate::simulate::{
 };
 use crate::sink::{MemorySink, Sink};
 use crate::trajectory::{JointSpec, JointTrajectory, PointToPoint, SmoothSine};
+use crate::whole_start::WholeStartSine;
 
 impl ControllerSpec {
     /// Builds the controller for `n` joints.
@@ -39,7 +40,7 @@ impl ControllerSpec {
     pub fn build(&self, n: usize) -> Result<AnyController, ScenarioError> {
         use ControllerKind as K;
         let kind = self.kind;
-        let keys: [(&str, bool, &[K]); 14] = [
+        let keys: [(&str, bool, &[K]); 16] = [
             ("law", self.law.is_some(), &[K::Satrise]),
             ("alpha1", self.alpha1.is_some(), &[K::Satrise, K::Rise]),
             ("alpha2", self.alpha2.is_some(), &[K::Satrise, K::Rise]),
@@ -47,7 +48,9 @@ impl ControllerSpec {
             ("gamma1", self.gamma1.is_some(), &[K::Satrise]),
             ("gamma2", self.gamma2.is_some(), &[K::Satrise]),
             ("beta", self.beta.is_some(), &[K::Satrise, K::Rise]),
-            ("ks", self.ks.is_some(), &[K::Rise]),
+            ("ks", self.ks.is_some(), &[K::Rise, K::Satrise]),
+            ("v_limit", self.v_limit.is_some(), &[K::Satrise]),
+            ("ef_limit", self.ef_limit.is_some(), &[K::Satrise]),
             ("anti_windup", self.anti_windup.is_some(), &[K::Rise]),
             (
                 "kp",
@@ -92,20 +95,68 @@ impl ControllerSpec {
         };
         let gains_err = ScenarioError::Gains;
         Ok(match kind {
+            K::Satrise if self.law == Some(LawSpec::Authors2014) => {
+                let positive = |v: Option<f64>, key: &str, default: f64| {
+                    let x = v.unwrap_or(default);
+                    if x.is_finite() && x > 0.0 {
+                        Ok(x)
+                    } else {
+                        Err(invalid(
+                            &format!("controller.{key}"),
+                            "must be finite and > 0",
+                        ))
+                    }
+                };
+                let gains = Authors2014Gains::<f64, Dyn>::new(
+                    need(self.alpha1, "alpha1")?,
+                    need(self.alpha2, "alpha2")?,
+                    need(self.alpha3, "alpha3")?,
+                    need(self.beta, "beta")?,
+                    need(self.ks, "ks")?,
+                    need_vec(&self.gamma1, "gamma1")?,
+                    need_vec(&self.gamma2, "gamma2")?,
+                    positive(self.v_limit, "v_limit", 3.0)?,
+                    positive(self.ef_limit, "ef_limit", 2.0)?,
+                )
+                .map_err(gains_err)?;
+                AnyController::Authors2014(Authors2014::new(gains))
+            }
             K::Satrise => {
+                for (key, present) in [
+                    ("ks", self.ks.is_some()),
+                    ("v_limit", self.v_limit.is_some()),
+                    ("ef_limit", self.ef_limit.is_some()),
+                ] {
+                    if present {
+                        return Err(invalid(
+                            &format!("controller.{key}"),
+                            "is used only by law = \"authors_2014\"",
+                        ));
+                    }
+                }
+                let gamma2 = match &self.gamma2 {
+                    None => None,
+                    Some(PerJoint::One(x)) => Some(*x),
+                    Some(PerJoint::Each(_)) => {
+                        return Err(invalid(
+                            "controller.gamma2",
+                            "must be one number for this law (the proof's (25) has one gamma2); one per joint only with law = \"authors_2014\"",
+                        ));
+                    }
+                };
                 let gamma1 = need_vec(&self.gamma1, "gamma1")?;
                 let gains = Gains::<f64, Dyn>::new(
                     need(self.alpha1, "alpha1")?,
                     need(self.alpha2, "alpha2")?,
                     need(self.alpha3, "alpha3")?,
                     gamma1,
-                    need(self.gamma2, "gamma2")?,
+                    need(gamma2, "gamma2")?,
                     need(self.beta, "beta")?,
                 )
                 .map_err(gains_err)?;
                 let law = match self.law.unwrap_or_default() {
                     LawSpec::Derived => Law::Derived,
-                    LawSpec::AsPrinted => Law::AsPrinted,
+                    LawSpec::AsPrinted | LawSpec::Authors2014 => Law::AsPrinted,
                 };
                 AnyController::SatRise(DSatRise::new(gains, law))
             }
@@ -421,6 +472,39 @@ impl Scenario {
                     omega,
                     phase,
                     start_rate,
+                    start_on,
+                    units,
+                    pi,
+                } if start_on == StartOn::Whole || units == AngleUnit::Degrees => {
+                    let k = match units {
+                        AngleUnit::Rad => 1.0,
+                        AngleUnit::Degrees => pi.unwrap_or(std::f64::consts::PI) / 180.0,
+                    };
+                    match start_on {
+                        StartOn::Whole => JointSpec::WholeStart(WholeStartSine {
+                            offset,
+                            amplitude,
+                            omega,
+                            phase,
+                            start_rate,
+                            scale: k,
+                        }),
+                        StartOn::Oscillation => JointSpec::Sine(SmoothSine {
+                            offset: k * offset,
+                            amplitude: k * amplitude,
+                            omega,
+                            phase,
+                            start_rate,
+                        }),
+                    }
+                }
+                JointTrajectorySpec::Sine {
+                    offset,
+                    amplitude,
+                    omega,
+                    phase,
+                    start_rate,
+                    ..
                 } => JointSpec::Sine(SmoothSine {
                     offset,
                     amplitude,

@@ -205,7 +205,7 @@ pub struct ControllerSpec {
     /// "satrise" (default), "rise", "pd_feedforward", "saturated_pd" or "computed_torque".
     #[serde(default)]
     pub kind: ControllerKind,
-    /// satrise: "derived" (default) or "as_printed".
+    /// satrise: "derived" (default), "as_printed" or "authors_2014".
     pub law: Option<LawSpec>,
     /// satrise, rise: alpha1.
     pub alpha1: Option<f64>,
@@ -215,12 +215,18 @@ pub struct ControllerSpec {
     pub alpha3: Option<f64>,
     /// satrise: the torque bound, one number or one per joint.
     pub gamma1: Option<PerJoint>,
-    /// satrise: gamma2.
-    pub gamma2: Option<f64>,
+    /// satrise: gamma2 (one number; one per joint with `law = "authors_2014"` only).
+    pub gamma2: Option<PerJoint>,
     /// satrise, rise: beta.
     pub beta: Option<f64>,
-    /// rise: ks.
+    /// rise: ks; satrise with `law = "authors_2014"`: the gain of both integrators.
     pub ks: Option<f64>,
+    /// satrise with `law = "authors_2014"`: the level of the Saturate block after the `v`
+    /// integrator (default 3, the authors' model).
+    pub v_limit: Option<f64>,
+    /// satrise with `law = "authors_2014"`: the level of the Saturate block after the `ef`
+    /// integrator (default 2, the authors' model).
+    pub ef_limit: Option<f64>,
     /// rise: conditional integration when clamped (default false).
     pub anti_windup: Option<bool>,
     /// pd_feedforward, saturated_pd, computed_torque: proportional gain(s).
@@ -274,6 +280,9 @@ pub enum LawSpec {
     Derived,
     /// [`satrise_core::Law::AsPrinted`].
     AsPrinted,
+    /// [`satrise_core::Authors2014`]: the law of the authors' Simulink model.
+    #[serde(rename = "authors_2014")]
+    Authors2014,
 }
 
 /// Per-joint desired trajectories.
@@ -302,6 +311,17 @@ pub enum JointTrajectorySpec {
         phase: f64,
         /// c of the smooth start, 1/s^3 (absent: no smooth start).
         start_rate: Option<f64>,
+        /// What the start factor multiplies: "oscillation" (default, `qd(0) = offset`) or
+        /// "whole" (offset too, `qd(0) = 0`: the authors' TAC 2014 simulation).
+        #[serde(default, skip_serializing_if = "StartOn::is_default")]
+        start_on: StartOn,
+        /// Unit of offset and amplitude: "rad" (default) or "degrees".
+        #[serde(default, skip_serializing_if = "AngleUnit::is_default")]
+        units: AngleUnit,
+        /// The value of pi of the degree conversion (default the exact one; the authors'
+        /// model uses 3.1415). Only with `units = "degrees"`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pi: Option<f64>,
     },
     /// A C4 rest-to-rest move.
     PointToPoint {
@@ -320,6 +340,40 @@ pub enum JointTrajectorySpec {
         /// rad.
         value: f64,
     },
+}
+
+/// What a sine trajectory's start factor multiplies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StartOn {
+    /// The oscillation only: `offset + A sin(.) s(t)`.
+    #[default]
+    Oscillation,
+    /// The whole reference: `(offset + A sin(.)) s(t)`.
+    Whole,
+}
+
+impl StartOn {
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+/// The unit of a trajectory's angles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AngleUnit {
+    /// Radians (or metres for a prismatic joint).
+    #[default]
+    Rad,
+    /// Degrees, converted with `pi / 180`.
+    Degrees,
+}
+
+impl AngleUnit {
+    fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 /// Per-joint disturbances.

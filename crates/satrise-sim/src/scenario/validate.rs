@@ -5,7 +5,7 @@
 //! arm) stay with that constructor, so there is one rule per value.
 
 use super::ScenarioError;
-use super::spec::{JointTrajectorySpec, ModeSpec, PlantSpec, Scenario, TermSpec};
+use super::spec::{AngleUnit, JointTrajectorySpec, ModeSpec, PlantSpec, Scenario, TermSpec};
 
 fn invalid(key: String, message: &str) -> ScenarioError {
     ScenarioError::Invalid {
@@ -96,7 +96,20 @@ impl Scenario {
                     omega,
                     phase,
                     start_rate,
+                    units,
+                    pi,
+                    ..
                 } => {
+                    match (units, pi) {
+                        (AngleUnit::Rad, Some(_)) => {
+                            return Err(invalid(
+                                key("pi"),
+                                "is used only with units = \"degrees\"",
+                            ));
+                        }
+                        (AngleUnit::Degrees, Some(p)) => positive(|| key("pi"), p)?,
+                        _ => {}
+                    }
                     for (name, x) in [
                         ("offset", offset),
                         ("amplitude", amplitude),
