@@ -421,6 +421,11 @@ fn run(
     let plots = write_plots(&result, dir)?;
     bar(1.0);
     let _ = write!(out, "{}", summary(&name, &result));
+    // The conditions above assume the paper's Assumptions 1-4; say which one the scenario
+    // breaks by construction (a model mismatch breaks Assumption 4).
+    for failure in crate::assumptions::failing_assumptions(&built) {
+        let _ = writeln!(out, "{failure}");
+    }
     for p in written {
         let _ = writeln!(out, "wrote {}", p.display());
     }

@@ -22,6 +22,7 @@
 //! [`Budget`]: simulate::Budget
 
 pub mod any_plant;
+pub mod assumptions;
 pub mod bounds;
 #[cfg(feature = "sdp")]
 pub mod certificate;
