@@ -42,6 +42,9 @@
 //! ```
 //!
 //! [`Law::AsPrinted`] implements (15) as printed, to reproduce the paper.
+//! [`Authors2014`] (module [`authors`]) is a third law with its own parameters and state
+//! form: the one of the authors' own Simulink simulation (per-joint `gamma2`, an integrator
+//! gain `ks`, `v` and `ef` integrated without limits and saturated after the integrators).
 //! With per-joint `gamma1` the derived law uses `G1^-1 M G1` in place of `M` (see [`Law`]);
 //! the paper's proof covers one scalar `gamma1`.
 //!
