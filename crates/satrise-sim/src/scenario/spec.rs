@@ -343,7 +343,7 @@ pub enum JointTrajectorySpec {
 }
 
 /// What a sine trajectory's start factor multiplies.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StartOn {
     /// The oscillation only: `offset + A sin(.) s(t)`.
@@ -360,7 +360,7 @@ impl StartOn {
 }
 
 /// The unit of a trajectory's angles.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AngleUnit {
     /// Radians (or metres for a prismatic joint).
@@ -373,6 +373,48 @@ pub enum AngleUnit {
 impl AngleUnit {
     fn is_default(&self) -> bool {
         *self == Self::default()
+    }
+}
+
+/// `value` as one of `names` under `key` (serde's message inside a tagged trajectory entry
+/// names the value but not the key).
+fn named<'de, D: serde::Deserializer<'de>, T: Copy>(
+    d: D,
+    key: &str,
+    names: &[(&str, T)],
+) -> Result<T, D::Error> {
+    use serde::de::Error as _;
+    let s = String::deserialize(d).map_err(|e| D::Error::custom(format!("{key}: {e}")))?;
+    names
+        .iter()
+        .find(|(n, _)| *n == s)
+        .map(|(_, v)| *v)
+        .ok_or_else(|| {
+            let expected: Vec<String> = names.iter().map(|(n, _)| format!("\"{n}\"")).collect();
+            D::Error::custom(format!(
+                "{key}: unknown value \"{s}\", expected {}",
+                expected.join(" or ")
+            ))
+        })
+}
+
+impl<'de> Deserialize<'de> for StartOn {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        named(
+            d,
+            "trajectory start_on",
+            &[("oscillation", Self::Oscillation), ("whole", Self::Whole)],
+        )
+    }
+}
+
+impl<'de> Deserialize<'de> for AngleUnit {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        named(
+            d,
+            "trajectory units",
+            &[("rad", Self::Rad), ("degrees", Self::Degrees)],
+        )
     }
 }
 
