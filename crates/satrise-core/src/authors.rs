@@ -526,7 +526,7 @@ mod tests {
         let g2 = Matrix2::new(20.0, 0.0, 0.0, 15.0);
         let g1 = Matrix2::new(30.0, 0.0, 0.0, 10.0);
         let sech2 = Matrix2::from_diagonal(&e.map(|x| 1.0 / x.cosh().powi(2)));
-        let h = m * 1.0 * e2.map(f64::tanh) + 3.0 * e2.map(|x| x.signum()) + m * 10.0 * e2
+        let h = m * 1.0 * e2.map(f64::tanh) + 3.0 * e2.map(f64::signum) + m * 10.0 * e2
             - 2.0 * sech2 * e2
             - md * e2
             + g2 * e2;

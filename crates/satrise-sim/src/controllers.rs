@@ -75,6 +75,13 @@ where
     Authors2014(Authors2014<f64, D>),
 }
 
+/// `(e2, w, s)` as logged, see [`AnyController::logged_state`].
+pub type Logged<'a, D> = (
+    &'a OVector<f64, D>,
+    &'a OVector<f64, D>,
+    &'a OVector<f64, D>,
+);
+
 /// `v` at dimension `d` (the lengths agree: `d` was read off the same controller).
 fn resized<D: Dim, E: Dim>(v: &OVector<f64, E>, d: D) -> OVector<f64, D>
 where
@@ -384,7 +391,7 @@ where
     /// What the log's `e2`, `w`, `s` columns hold: saturated RISE's `e2` and state
     /// `(w, s) = (Tanh(v), Tanh(ef))`; for the authors' law `e2` and
     /// `(Tanh(sat(v)), Tanh(sat(ef)))`, the same quantities. `None` for the baselines.
-    pub fn logged_state(&self) -> Option<(&OVector<f64, D>, &OVector<f64, D>, &OVector<f64, D>)> {
+    pub fn logged_state(&self) -> Option<Logged<'_, D>> {
         match self {
             Self::SatRise(c) => Some((&c.signals().e2, &c.state().w, &c.state().s)),
             Self::Authors2014(c) => {

@@ -64,6 +64,8 @@ mod tests {
     use super::*;
 
     #[test]
+    // 3.1415 is the authors' pi, on purpose.
+    #[allow(clippy::approx_constant)]
     fn matches_the_authors_closed_forms() {
         // The derivatives in the authors' TrajGen block (pi = 3.1415).
         let s = WholeStartSine {

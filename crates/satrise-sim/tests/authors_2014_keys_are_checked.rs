@@ -67,11 +67,11 @@ fn the_authors_keys_are_refused_by_the_other_laws() {
         err.contains("controller.ks: is used only by law = \"authors_2014\""),
         "{err}"
     );
-    let text: String = text
+    let text = text
         .lines()
         .filter(|l| !(l.starts_with("ks =") || l.contains("_limit =")))
-        .map(|l| format!("{l}\n"))
-        .collect();
+        .collect::<Vec<_>>()
+        .join("\n");
     let err = built(&text).unwrap_err().to_string();
     assert!(
         err.contains("controller.gamma2: must be one number"),

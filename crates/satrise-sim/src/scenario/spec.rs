@@ -313,10 +313,10 @@ pub enum JointTrajectorySpec {
         start_rate: Option<f64>,
         /// What the start factor multiplies: "oscillation" (default, `qd(0) = offset`) or
         /// "whole" (offset too, `qd(0) = 0`: the authors' TAC 2014 simulation).
-        #[serde(default, skip_serializing_if = "StartOn::is_default")]
+        #[serde(default, skip_serializing_if = "is_default")]
         start_on: StartOn,
         /// Unit of offset and amplitude: "rad" (default) or "degrees".
-        #[serde(default, skip_serializing_if = "AngleUnit::is_default")]
+        #[serde(default, skip_serializing_if = "is_default")]
         units: AngleUnit,
         /// The value of pi of the degree conversion (default the exact one; the authors'
         /// model uses 3.1415). Only with `units = "degrees"`.
@@ -353,10 +353,9 @@ pub enum StartOn {
     Whole,
 }
 
-impl StartOn {
-    fn is_default(&self) -> bool {
-        *self == Self::default()
-    }
+/// Whether `x` is its type's default (serialization leaves defaults out).
+fn is_default<T: Default + PartialEq>(x: &T) -> bool {
+    *x == T::default()
 }
 
 /// The unit of a trajectory's angles.
@@ -368,12 +367,6 @@ pub enum AngleUnit {
     Rad,
     /// Degrees, converted with `pi / 180`.
     Degrees,
-}
-
-impl AngleUnit {
-    fn is_default(&self) -> bool {
-        *self == Self::default()
-    }
 }
 
 /// `value` as one of `names` under `key` (serde's message inside a tagged trajectory entry
