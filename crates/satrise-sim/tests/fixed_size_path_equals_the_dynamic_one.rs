@@ -61,6 +61,10 @@ fn every_shipped_scenario_gives_the_same_log_on_both_paths() {
         let mut s = Scenario::from_file(&path).unwrap();
         // A few seconds cover the transient, the saturation and the switching.
         s.simulation.duration = s.simulation.duration.min(3.0);
+        // A metric window set for the full run (tac2014_*.toml: from 20 s) inside the cut one.
+        if let Some(w) = s.metrics.window_start.as_mut() {
+            *w = w.min(0.5 * s.simulation.duration);
+        }
         assert!(assert_same(&s, &dir, &path.display().to_string()));
         for spec in s.baselines.clone() {
             let mut b = s.clone();
