@@ -156,6 +156,8 @@ impl ControllerSpec {
                 .map_err(gains_err)?;
                 let law = match self.law.unwrap_or_default() {
                     LawSpec::Derived => Law::Derived,
+                    // Authors2014 is built by the arm above (its own controller) and never
+                    // reaches this one.
                     LawSpec::AsPrinted | LawSpec::Authors2014 => Law::AsPrinted,
                 };
                 AnyController::SatRise(DSatRise::new(gains, law))
