@@ -42,6 +42,9 @@
 //! ```
 //!
 //! [`Law::AsPrinted`] implements (15) as printed, to reproduce the paper.
+//! [`Authors2014`] (module [`authors`]) is a third law with its own parameters and state
+//! form: the one of the authors' own Simulink simulation (per-joint `gamma2`, an integrator
+//! gain `ks`, `v` and `ef` integrated without limits and saturated after the integrators).
 //! With per-joint `gamma1` the derived law uses `G1^-1 M G1` in place of `M` (see [`Law`]);
 //! the paper's proof covers one scalar `gamma1`.
 //!
@@ -78,6 +81,7 @@ extern crate std;
 
 pub use nalgebra;
 
+pub mod authors;
 pub mod baselines;
 pub mod conditions;
 pub mod controller;
@@ -91,6 +95,7 @@ pub mod math;
 pub mod ripple;
 pub mod spd;
 
+pub use authors::{Authors2014, Authors2014Gains, Authors2014Signals};
 pub use baselines::{
     AntiWindup, BaselineSample, ComputedTorque, ComputedTorqueSignals, PdFeedforward, PdGains,
     PdSignals, Rise, RiseGains, RiseSignals, SaturatedPd,

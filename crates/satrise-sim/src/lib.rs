@@ -23,6 +23,7 @@
 
 pub mod admissible;
 pub mod any_plant;
+pub mod assumptions;
 pub mod bounds;
 #[cfg(feature = "sdp")]
 pub mod certificate;
@@ -57,3 +58,4 @@ pub mod smoothness;
 pub mod sublevel;
 pub mod trajectory;
 pub mod tune;
+pub mod whole_start;

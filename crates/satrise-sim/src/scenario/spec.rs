@@ -215,7 +215,7 @@ pub struct ControllerSpec {
     /// "satrise" (default), "rise", "pd_feedforward", "saturated_pd" or "computed_torque".
     #[serde(default)]
     pub kind: ControllerKind,
-    /// satrise: "derived" (default) or "as_printed".
+    /// satrise: "derived" (default), "as_printed" or "authors_2014".
     pub law: Option<LawSpec>,
     /// satrise, rise: alpha1.
     pub alpha1: Option<f64>,
@@ -225,12 +225,18 @@ pub struct ControllerSpec {
     pub alpha3: Option<PerJoint>,
     /// satrise: the torque bound, one number or one per joint.
     pub gamma1: Option<PerJoint>,
-    /// satrise: gamma2.
-    pub gamma2: Option<f64>,
+    /// satrise: gamma2 (one number; one per joint with `law = "authors_2014"` only).
+    pub gamma2: Option<PerJoint>,
     /// satrise, rise: beta.
     pub beta: Option<f64>,
-    /// rise: ks.
+    /// rise: ks; satrise with `law = "authors_2014"`: the gain of both integrators.
     pub ks: Option<f64>,
+    /// satrise with `law = "authors_2014"`: the level of the Saturate block after the `v`
+    /// integrator (default 3, the authors' model).
+    pub v_limit: Option<f64>,
+    /// satrise with `law = "authors_2014"`: the level of the Saturate block after the `ef`
+    /// integrator (default 2, the authors' model).
+    pub ef_limit: Option<f64>,
     /// rise: conditional integration when clamped (default false).
     pub anti_windup: Option<bool>,
     /// pd_feedforward, saturated_pd, computed_torque: proportional gain(s).
@@ -284,6 +290,9 @@ pub enum LawSpec {
     Derived,
     /// [`satrise_core::Law::AsPrinted`].
     AsPrinted,
+    /// [`satrise_core::Authors2014`]: the law of the authors' Simulink model.
+    #[serde(rename = "authors_2014")]
+    Authors2014,
 }
 
 /// Per-joint desired trajectories.
@@ -312,6 +321,17 @@ pub enum JointTrajectorySpec {
         phase: f64,
         /// c of the smooth start, 1/s^3 (absent: no smooth start).
         start_rate: Option<f64>,
+        /// What the start factor multiplies: "oscillation" (default, `qd(0) = offset`) or
+        /// "whole" (offset too, `qd(0) = 0`: the authors' TAC 2014 simulation).
+        #[serde(default, skip_serializing_if = "is_default")]
+        start_on: StartOn,
+        /// Unit of offset and amplitude: "rad" (default) or "degrees".
+        #[serde(default, skip_serializing_if = "is_default")]
+        units: AngleUnit,
+        /// The value of pi of the degree conversion (default the exact one; the authors'
+        /// model uses 3.1415). Only with `units = "degrees"`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pi: Option<f64>,
     },
     /// A C4 rest-to-rest move.
     PointToPoint {
@@ -330,6 +350,75 @@ pub enum JointTrajectorySpec {
         /// rad.
         value: f64,
     },
+}
+
+/// What a sine trajectory's start factor multiplies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StartOn {
+    /// The oscillation only: `offset + A sin(.) s(t)`.
+    #[default]
+    Oscillation,
+    /// The whole reference: `(offset + A sin(.)) s(t)`.
+    Whole,
+}
+
+/// Whether `x` is its type's default (serialization leaves defaults out).
+fn is_default<T: Default + PartialEq>(x: &T) -> bool {
+    *x == T::default()
+}
+
+/// The unit of a trajectory's angles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AngleUnit {
+    /// Radians (or metres for a prismatic joint).
+    #[default]
+    Rad,
+    /// Degrees, converted with `pi / 180`.
+    Degrees,
+}
+
+/// `value` as one of `names` under `key` (serde's message inside a tagged trajectory entry
+/// names the value but not the key).
+fn named<'de, D: serde::Deserializer<'de>, T: Copy>(
+    d: D,
+    key: &str,
+    names: &[(&str, T)],
+) -> Result<T, D::Error> {
+    use serde::de::Error as _;
+    let s = String::deserialize(d).map_err(|e| D::Error::custom(format!("{key}: {e}")))?;
+    names
+        .iter()
+        .find(|(n, _)| *n == s)
+        .map(|(_, v)| *v)
+        .ok_or_else(|| {
+            let expected: Vec<String> = names.iter().map(|(n, _)| format!("\"{n}\"")).collect();
+            D::Error::custom(format!(
+                "{key}: unknown value \"{s}\", expected {}",
+                expected.join(" or ")
+            ))
+        })
+}
+
+impl<'de> Deserialize<'de> for StartOn {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        named(
+            d,
+            "trajectory start_on",
+            &[("oscillation", Self::Oscillation), ("whole", Self::Whole)],
+        )
+    }
+}
+
+impl<'de> Deserialize<'de> for AngleUnit {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        named(
+            d,
+            "trajectory units",
+            &[("rad", Self::Rad), ("degrees", Self::Degrees)],
+        )
+    }
 }
 
 /// Per-joint disturbances.
