@@ -52,6 +52,11 @@ fn bad_values_of_the_new_keys_name_the_key() {
             "units: unknown value",
         ),
         ("law = \"authors_2014\"", "law = \"authors\"", "law"),
+        (
+            "alpha3 = 10.0",
+            "alpha3 = [10.0, 5.0]",
+            "controller.alpha3: must be one number for law = \"authors_2014\"",
+        ),
     ];
     for (from, to, key) in cases {
         let err = built(&edited(from, to)).expect_err(to).to_string();

@@ -107,10 +107,21 @@ impl ControllerSpec {
                         ))
                     }
                 };
+                // The authors' model has one alpha3 (their blocks multiply M_hat e2 by it).
+                let alpha3 = match &self.alpha3 {
+                    None => None,
+                    Some(PerJoint::One(x)) => Some(*x),
+                    Some(PerJoint::Each(_)) => {
+                        return Err(invalid(
+                            "controller.alpha3",
+                            "must be one number for law = \"authors_2014\" (the authors' model has one alpha3)",
+                        ));
+                    }
+                };
                 let gains = Authors2014Gains::<f64, Dyn>::new(
                     need(self.alpha1, "alpha1")?,
                     need(self.alpha2, "alpha2")?,
-                    need(self.alpha3, "alpha3")?,
+                    need(alpha3, "alpha3")?,
                     need(self.beta, "beta")?,
                     need(self.ks, "ks")?,
                     need_vec(&self.gamma1, "gamma1")?,
