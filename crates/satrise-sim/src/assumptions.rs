@@ -50,7 +50,8 @@ fn probes(n: usize) -> Vec<DVector<f64>> {
 }
 
 /// The largest relative difference between the inertia matrices of the plant and the
-/// controller's model over [`probes`]; `None` when they have different sizes.
+/// controller's model over the probe configurations (`probes`); `None` when they have
+/// different sizes.
 pub fn inertia_mismatch(built: &Built) -> Option<f64> {
     let n = built.plant.dof();
     if built.model.dof() != n {
