@@ -68,25 +68,44 @@ impl<W> NdEvaluator<W> {
         t: f64,
         reference: Option<&TrajectorySample>,
     ) {
-        match reference {
-            Some(r) => self.reference.copy_from(r),
-            None => trajectory.eval(t, &mut self.reference),
-        }
+        // A given sample is read where it is (the monitor's hot path: no copy); otherwise
+        // the trajectory is evaluated into our own.
+        let reference = if let Some(r) = reference {
+            r
+        } else {
+            trajectory.eval(t, &mut self.reference);
+            &self.reference
+        };
         let [sd_dot, sd_ddot, _] = &mut self.sd;
-        if !plant.desired_dynamics_rates(&mut self.ws, &self.reference, sd_dot, sd_ddot) {
-            self.differentiate(plant, trajectory, t);
+        if !plant.desired_dynamics_rates(&mut self.ws, reference, sd_dot, sd_ddot) {
+            Self::differentiate(
+                &mut self.ws,
+                &mut self.sd,
+                &mut self.reference,
+                plant,
+                trajectory,
+                t,
+            );
         }
         disturbance.eval(t, &mut self.dist);
         let [sd_dot, sd_ddot, _] = &self.sd;
-        for ((((nd, ndd), a), b), (d1, d2)) in self
+        // Slices: nalgebra's matrix iterators are strided and cost more than the sums here.
+        for ((nd, a), d1) in self
             .nd
+            .as_mut_slice()
             .iter_mut()
-            .zip(self.nd_dot.iter_mut())
-            .zip(sd_dot.iter())
-            .zip(sd_ddot.iter())
-            .zip(self.dist.dd.iter().zip(self.dist.ddd.iter()))
+            .zip(sd_dot.as_slice())
+            .zip(self.dist.dd.as_slice())
         {
             *nd = a + d1;
+        }
+        for ((ndd, b), d2) in self
+            .nd_dot
+            .as_mut_slice()
+            .iter_mut()
+            .zip(sd_ddot.as_slice())
+            .zip(self.dist.ddd.as_slice())
+        {
             *ndd = b + d2;
         }
     }
@@ -94,26 +113,22 @@ impl<W> NdEvaluator<W> {
     /// `Sd'` and `Sd''` at `t` by central differences into `sd[0]`, `sd[1]`; leaves
     /// `reference` at `t`.
     fn differentiate<P: Plant<Workspace = W>>(
-        &mut self,
+        ws: &mut W,
+        sd: &mut [DVector<f64>; 3],
+        reference: &mut TrajectorySample,
         plant: &P,
         trajectory: &dyn Trajectory,
         t: f64,
     ) {
-        // t - h, t + h, then t last, so that `reference()` is the sample at t.
-        let [minus, plus, mid] = &mut self.sd;
+        // t - h, t + h, then t last, so that `reference` is the sample at t.
+        let [minus, plus, mid] = sd;
         for (sd, dt) in [
             (&mut *minus, -ND_STEP),
             (&mut *plus, ND_STEP),
             (&mut *mid, 0.0),
         ] {
-            trajectory.eval(t + dt, &mut self.reference);
-            plant.inverse_dynamics(
-                &mut self.ws,
-                &self.reference.q,
-                &self.reference.qd,
-                &self.reference.qdd,
-                sd,
-            );
+            trajectory.eval(t + dt, reference);
+            plant.inverse_dynamics(ws, &reference.q, &reference.qd, &reference.qdd, sd);
         }
         let h = ND_STEP;
         // Into sd[0] (Sd') and sd[1] (Sd''), in place: each entry reads only its own index.
@@ -129,7 +144,8 @@ impl<W> NdEvaluator<W> {
         &mut self.ws
     }
 
-    /// The desired trajectory sample at the last evaluated time.
+    /// The desired trajectory sample at the last time this evaluator evaluated the trajectory
+    /// itself (a sample given to [`NdEvaluator::eval_with`] is not copied here).
     pub fn reference(&self) -> &TrajectorySample {
         &self.reference
     }

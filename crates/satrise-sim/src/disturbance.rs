@@ -250,7 +250,7 @@ impl JointDisturbance {
     /// Writes only `d(t)` into `out` (length `n`), the cheap call for the plant's right-hand
     /// side.
     pub fn value(&self, t: f64, out: &mut DVector<f64>) {
-        for (o, terms) in out.iter_mut().zip(self.joints.iter()) {
+        for (o, terms) in out.as_mut_slice().iter_mut().zip(self.joints.iter()) {
             *o = terms.iter().map(|term| term.value(t)).sum();
         }
     }
@@ -266,11 +266,13 @@ impl Disturbance for JointDisturbance {
     }
 
     fn eval(&self, t: f64, out: &mut DisturbanceSample) {
+        // Slices: nalgebra's matrix iterators are strided and cost more than a term here.
         for (((d, dd), ddd), terms) in out
             .d
+            .as_mut_slice()
             .iter_mut()
-            .zip(out.dd.iter_mut())
-            .zip(out.ddd.iter_mut())
+            .zip(out.dd.as_mut_slice())
+            .zip(out.ddd.as_mut_slice())
             .zip(self.joints.iter())
         {
             let [a, b, c] = terms.iter().fold([0.0; 3], |[a, b, c], term| {

@@ -94,6 +94,17 @@ pub fn symmetric_eigen_range(a: &DMatrix<f64>, scratch: &mut DMatrix<f64>) -> Op
     if a.ncols() != n || scratch.shape() != (n, n) || n == 0 {
         return None;
     }
+    if n == 2 {
+        // Closed form, read straight from the lower triangle (the monitor calls this every
+        // sample): (a + d)/2 -+ hypot((a - d)/2, b), what the sweep below gives in one step.
+        let (a, b, d) = (a[(0, 0)], a[(1, 0)], a[(1, 1)]);
+        if !(a.is_finite() && b.is_finite() && d.is_finite()) {
+            return None;
+        }
+        let mid = 0.5 * (a + d);
+        let r = (0.5 * (a - d)).hypot(b);
+        return Some((mid - r, mid + r));
+    }
     // Symmetrise from the lower triangle.
     for j in 0..n {
         for i in j..n {
@@ -106,13 +117,6 @@ pub fn symmetric_eigen_range(a: &DMatrix<f64>, scratch: &mut DMatrix<f64>) -> Op
         }
     }
     let m = scratch;
-    if n == 2 {
-        // Closed form: (a + d)/2 -+ hypot((a - d)/2, b), one sweep of the loop below.
-        let (a, b, d) = (m[(0, 0)], m[(1, 0)], m[(1, 1)]);
-        let mid = 0.5 * (a + d);
-        let r = (0.5 * (a - d)).hypot(b);
-        return Some((mid - r, mid + r));
-    }
     let norm = m.iter().map(|x| x * x).sum::<f64>().sqrt();
     let tol = 1e-15 * norm;
     for _ in 0..50 {

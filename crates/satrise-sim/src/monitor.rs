@@ -546,7 +546,7 @@ impl<W> LyapunovMonitor<W> {
             .mass_matrix(self.nd.workspace_mut(), q, &mut self.m);
         let g = &self.gains;
         let (a1, a2, g2, beta) = (g.alpha1(), g.alpha2(), g.gamma2(), g.beta());
-        let r = self.nd.reference();
+        let r = truth.reference.unwrap_or_else(|| self.nd.reference());
         let mut sum_lc = 0.0;
         let mut s_sq = 0.0;
         // P by parts (the Appendix's (43)): with r = e2' + a2 Tanh(e2) + a3 e2 and
@@ -557,15 +557,28 @@ impl<W> LyapunovMonitor<W> {
         // integrates exactly what (29) means in Filippov's sense.
         let mut boundary = 0.0;
         let mut integrand = 0.0;
+        // Every vector as a slice once: nalgebra's per-element `get` costs more than the
+        // arithmetic of a joint here.
+        let (rq, rqd, rqdd) = (r.q.as_slice(), r.qd.as_slice(), r.qdd.as_slice());
+        let (q, qdot, qddot, ss) = (
+            q.as_slice(),
+            qdot.as_slice(),
+            qddot.as_slice(),
+            state.s.as_slice(),
+        );
+        let (gamma1, alpha3) = (g.gamma1().as_slice(), g.alpha3().as_slice());
+        let (nds, nd_dots) = (self.nd.nd.as_slice(), self.nd.nd_dot.as_slice());
+        let (out_e1, out_e1d) = (self.e1.as_mut_slice(), self.e1d.as_mut_slice());
+        let (out_e2, out_r) = (self.e2.as_mut_slice(), self.r.as_mut_slice());
         for i in 0..q.len() {
-            let at = |v: &DVector<f64>| v.get(i).copied().unwrap_or(0.0);
-            let e1 = at(&r.q) - at(q);
-            let e1d = at(&r.qd) - at(qdot);
-            let e1dd = at(&r.qdd) - at(qddot);
-            let s = at(&state.s);
-            let gi = at(g.gamma1());
+            let at = |v: &[f64]| v.get(i).copied().unwrap_or(0.0);
+            let e1 = at(rq) - at(q);
+            let e1d = at(rqd) - at(qdot);
+            let e1dd = at(rqdd) - at(qddot);
+            let s = at(ss);
+            let gi = at(gamma1);
             // alpha3 per joint (A3 = diag(alpha3_i) in (8)).
-            let a3 = at(g.alpha3());
+            let a3 = at(alpha3);
             let t1 = tanh(e1);
             let e2 = e1d + a1 * t1 + s;
             let sdot = -gi * e2 + t1 - g2 * s;
@@ -574,20 +587,21 @@ impl<W> LyapunovMonitor<W> {
             let ri = e2d + a2 * t2 + a3 * e2;
             sum_lc += ln_cosh(e1) + ln_cosh(e2) + 0.5 * e2 * e2;
             s_sq += s * s;
-            let nd = at(&self.nd.nd);
-            let nd_dot = at(&self.nd.nd_dot);
+            let nd = at(nds);
+            let nd_dot = at(nd_dots);
             boundary += beta * gi * e2.abs() - e2 * nd;
             integrand += beta * gi * (a2 * t2.abs() + a3 * e2.abs()) + e2 * nd_dot
                 - (a2 * t2 + a3 * e2) * nd;
-            if let (Some(x), Some(y), Some(z)) =
-                (self.e1.get_mut(i), self.e2.get_mut(i), self.r.get_mut(i))
-            {
+            if let (Some(x), Some(y), Some(z), Some(w)) = (
+                out_e1.get_mut(i),
+                out_e2.get_mut(i),
+                out_r.get_mut(i),
+                out_e1d.get_mut(i),
+            ) {
                 *x = e1;
                 *y = e2;
                 *z = ri;
-            }
-            if let Some(x) = self.e1d.get_mut(i) {
-                *x = e1d;
+                *w = e1d;
             }
         }
         self.mr.gemv(1.0, &self.m, &self.r, 0.0);
