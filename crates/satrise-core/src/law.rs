@@ -187,7 +187,7 @@ where
             got,
         });
     }
-    if m.iter().all(|x: &T| x.is_finite()) {
+    if finite_slice(m.as_slice()) {
         Ok(())
     } else {
         Err(Error::NonFinite { input })
@@ -245,7 +245,16 @@ pub(crate) fn all_finite<T: RealField + Copy, D: Dim>(v: &OVector<T, D>) -> bool
 where
     DefaultAllocator: Allocator<D>,
 {
-    v.iter().all(|x: &T| x.is_finite())
+    finite_slice(v.as_slice())
+}
+
+/// Whether every entry is finite, without an early exit: the sensor data are finite in
+/// every update that matters, and a fold over the contiguous storage vectorises where
+/// `Iterator::all`'s short-circuit over nalgebra's strided iterator did not (at n = 7 the
+/// six inputs hold 126 numbers: it was 30 % of a checked update).
+#[inline]
+pub(crate) fn finite_slice<T: RealField + Copy>(v: &[T]) -> bool {
+    v.iter().fold(true, |ok, x| ok & x.is_finite())
 }
 
 /// Evaluates every signal of the law at `state` for already validated inputs

@@ -7,7 +7,8 @@ use crate::error::Error;
 
 /// Checks that `m` is symmetric (entries differ by at most `sqrt(eps)` times its largest
 /// entry) and positive definite (a Cholesky factorisation succeeds). `work` is scratch of the
-/// same size and is overwritten. `m` must be finite (checked before).
+/// same size and is overwritten. `m` must be finite (checked before). Positive definiteness is
+/// decided by the pivots of an `L D L^T` factorisation (Cholesky without square roots).
 ///
 /// The factorisation runs on `m` itself when its largest entry lies in `[2^-200, 2^200]`
 /// (`[2^-40, 2^40]` for `f32`-sized epsilons), and on `m / max|m_ij|` otherwise, so it never
@@ -23,19 +24,24 @@ where
     DefaultAllocator: Allocator<D, D>,
 {
     let n = m.nrows();
-    let max_abs = m.iter().fold(T::zero(), |a, &b| a.max(b.abs()));
+    // On the contiguous column-major storage: nalgebra's strided iterator and `get((i, j))`
+    // cost more than these comparisons.
+    let a = m.as_slice();
+    let max_abs = a.iter().fold(T::zero(), |acc, &b| acc.max(b.abs()));
     if max_abs <= T::zero() {
         return Err(Error::NotPositiveDefinite);
     }
     let tol = T::default_epsilon().sqrt() * max_abs;
+    let mut symmetric = true;
     for j in 0..n {
         for i in (j + 1)..n {
-            let a = m.get((i, j)).copied().unwrap_or(T::zero());
-            let b = m.get((j, i)).copied().unwrap_or(T::zero());
-            if (a - b).abs() > tol {
-                return Err(Error::NotSymmetric);
-            }
+            let lower = a.get(i + j * n).copied().unwrap_or(T::zero());
+            let upper = a.get(j + i * n).copied().unwrap_or(T::zero());
+            symmetric &= (lower - upper).abs() <= tol;
         }
+    }
+    if !symmetric {
+        return Err(Error::NotSymmetric);
     }
     // A safe range for the unscaled factorisation: products of two entries neither overflow
     // nor underflow to denormals. f64 eps = 2^-52, f32 eps = 2^-23.
@@ -55,7 +61,13 @@ where
     cholesky_in_place(work, n)
 }
 
-/// In-place Cholesky on the lower triangle of the column-major `work` (n x n).
+/// In-place `L D L^T` factorisation of the lower triangle of the column-major `work`
+/// (n x n): `m` is positive definite exactly when every pivot `d_j` is positive (`d_j` is the
+/// square of Cholesky's `l_jj`). It is Cholesky without the square roots: one division a
+/// column instead of a square root and a division, both on the critical path.
+///
+/// On return the strict lower triangle holds the unit lower factor `L`, the diagonal holds
+/// `D`, and the strict upper triangle holds `L_jk d_k` at `(k, j)` (scratch).
 fn cholesky_in_place<T: RealField + Copy, D: Dim>(
     work: &mut OMatrix<T, D, D>,
     n: usize,
@@ -64,26 +76,28 @@ where
     DefaultAllocator: Allocator<D, D>,
 {
     let a = work.as_mut_slice();
+    let at = |a: &[T], i: usize| a.get(i).copied().unwrap_or(T::zero());
     for j in 0..n {
-        let mut d = a.get(j + j * n).copied().unwrap_or(T::zero());
+        let mut d = at(a, j + j * n);
         for k in 0..j {
-            let l = a.get(j + k * n).copied().unwrap_or(T::zero());
-            d -= l * l;
+            let l = at(a, j + k * n);
+            let w = l * at(a, k + k * n);
+            if let Some(x) = a.get_mut(k + j * n) {
+                *x = w;
+            }
+            d -= l * w;
         }
         if d <= T::zero() || !d.is_finite() {
             return Err(Error::NotPositiveDefinite);
         }
-        let ljj = d.sqrt();
-        let inv = T::one() / ljj;
         if let Some(x) = a.get_mut(j + j * n) {
-            *x = ljj;
+            *x = d;
         }
+        let inv = T::one() / d;
         for i in (j + 1)..n {
-            let mut v = a.get(i + j * n).copied().unwrap_or(T::zero());
+            let mut v = at(a, i + j * n);
             for k in 0..j {
-                let lik = a.get(i + k * n).copied().unwrap_or(T::zero());
-                let ljk = a.get(j + k * n).copied().unwrap_or(T::zero());
-                v -= lik * ljk;
+                v -= at(a, i + k * n) * at(a, k + j * n);
             }
             if let Some(x) = a.get_mut(i + j * n) {
                 *x = v * inv;
@@ -140,11 +154,51 @@ mod tests {
     }
 
     #[test]
-    fn factor_is_the_cholesky_factor() {
+    fn factor_is_the_ldlt_factor() {
         let m = Matrix3::new(4.0, 2.0, 0.4, 2.0, 5.0, 1.0, 0.4, 1.0, 3.0);
         let mut w = Matrix3::zeros();
         check_spd(&m, &mut w).unwrap();
-        let l = w.lower_triangle();
-        assert!((l * l.transpose() - m).amax() < 1e-14);
+        let mut l = w.lower_triangle();
+        l.fill_diagonal(1.0);
+        let d = Matrix3::from_diagonal(&w.diagonal());
+        assert!((l * d * l.transpose() - m).amax() < 1e-14);
+        // The pivots are the squares of Cholesky's diagonal.
+        let c = m.cholesky().unwrap().l();
+        for j in 0..3 {
+            let cjj: f64 = c[(j, j)];
+            assert!((w[(j, j)] - cjj * cjj).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn pivots_decide_as_cholesky_does_on_random_matrices() {
+        // Symmetric matrices A = B B^T + s I with s from -2 to 2 around the smallest
+        // eigenvalue's sign change: the verdict agrees with nalgebra's Cholesky wherever
+        // the smallest eigenvalue is not within 1e-9 of zero.
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut checked = 0;
+        for _ in 0..2000 {
+            let b = nalgebra::Matrix5::from_fn(|_, _| next());
+            let shift = 2.0 * next();
+            let a = b * b.transpose() * 0.5 + nalgebra::Matrix5::identity() * shift
+                - nalgebra::Matrix5::identity();
+            let a = (a + a.transpose()) * 0.5;
+            let lambda_min = a.symmetric_eigenvalues().min();
+            if lambda_min.abs() < 1e-9 {
+                continue;
+            }
+            let mut w = nalgebra::Matrix5::zeros();
+            let ours = check_spd(&a, &mut w).is_ok();
+            assert_eq!(ours, lambda_min > 0.0, "{a}");
+            assert_eq!(ours, a.cholesky().is_some());
+            checked += 1;
+        }
+        assert!(checked > 1900);
     }
 }
