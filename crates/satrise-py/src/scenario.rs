@@ -4,6 +4,13 @@
 //! Everything goes through `toml::Value`, so a dict scenario is deserialized by the same
 //! serde code as a TOML file (same keys, same defaults, same errors) and floats are carried
 //! bit for bit (no text round trip).
+//!
+//! Why not `pythonize::depythonize` straight into the scenario structs: the dotted-key
+//! overrides (`controller.gamma1.1`, `baselines.0.kp`) must first be merged into a tree of
+//! values, the base scenario may be a TOML file, and both must then meet one deserializer so
+//! that a dict and a file give the same errors; `toml::Value` is that tree with TOML's own
+//! types (an integer stays an integer), and the conversion below (`to_toml_at`) is one
+//! recursive walk.
 
 use std::path::{Path, PathBuf};
 
