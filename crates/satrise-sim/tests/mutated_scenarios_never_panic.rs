@@ -158,20 +158,59 @@ fn shipped() -> Vec<(PathBuf, String)> {
     out
 }
 
+/// How far a scenario got.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Reached {
+    /// Not TOML or not a scenario.
+    Parse,
+    /// Refused by `build` (a typed error).
+    Build,
+    /// Built and ran (to `Ok` or a typed error).
+    Run,
+}
+
 /// Parse, build and (briefly) run; every failure must be a typed error.
-fn exercise(base: &Path, text: &str) {
+fn exercise(base: &Path, text: &str) -> Reached {
     let Ok(mut scenario) = Scenario::from_toml(text) else {
-        return;
+        return Reached::Parse;
     };
     // A few periods only: long or fine-grained runs are the budget's business, tested
     // elsewhere.
     let s = &mut scenario.simulation;
+    let full = s.duration;
     s.duration = s.duration.min(20.0 * s.period.abs()).min(0.05);
     s.substeps = s.substeps.min(4);
+    // The metric window shrinks with the run, so that a scenario whose window starts late
+    // (tac2014_*.toml: after 20 s of 35) still builds and runs. Only a window the full run
+    // accepted (finite, inside it) is moved: a mutated, invalid one stays as it is, for
+    // `build` to refuse.
+    let short = s.duration;
+    if let Some(w) = scenario.metrics.window_start.as_mut() {
+        if w.is_finite() && *w >= 0.0 && *w < full && *w >= short && full.is_finite() {
+            *w *= short / full;
+        }
+    }
     let Ok(mut built) = scenario.build(base) else {
-        return;
+        return Reached::Build;
     };
     let _ = built.run(&mut |_| {});
+    Reached::Run
+}
+
+/// The shortening keeps every shipped scenario runnable, so that their mutants are exercised
+/// past the build (before the metric window shrank with the run, tac2014_*.toml stopped at
+/// the build: a 20 s window in a 0.05 s run).
+#[test]
+fn every_shipped_scenario_still_runs_when_shortened() {
+    for (path, text) in shipped() {
+        let base = path.parent().unwrap();
+        assert_eq!(
+            exercise(base, &text),
+            Reached::Run,
+            "{} does not run once shortened",
+            path.display()
+        );
+    }
 }
 
 proptest! {
@@ -185,7 +224,7 @@ proptest! {
         let files = shipped();
         let (path, text) = &files[which % files.len()];
         let base = path.parent().unwrap();
-        exercise(base, &apply(text, &mutations));
+        let _ = exercise(base, &apply(text, &mutations));
     }
 }
 
@@ -199,7 +238,7 @@ fn every_number_of_the_shipped_scenarios_replaced_by_extremes() {
         for i in 0..numbers(text.as_bytes()).len() {
             for _ in 0..3 {
                 k += 1;
-                exercise(base, &apply(&text, &[Mutation::Number(i, k)]));
+                let _ = exercise(base, &apply(&text, &[Mutation::Number(i, k)]));
             }
         }
     }
