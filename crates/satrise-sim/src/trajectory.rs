@@ -236,7 +236,7 @@ fn smoothstep9(x: f64) -> Derivatives {
 }
 
 /// One joint's desired trajectory.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum JointSpec {
     /// Constant position in rad.
     Constant(f64),
@@ -247,6 +247,10 @@ pub enum JointSpec {
     /// A sinusoid plus offset with the start factor on the whole reference, in rad or
     /// degrees ([`crate::whole_start`]).
     WholeStart(crate::whole_start::WholeStartSine),
+    /// A sum of constants and sinusoids with a start factor ([`crate::trajectory_sum`]).
+    Sum(crate::trajectory_sum::SumOfTerms),
+    /// A sampled reference, natural cubic spline ([`crate::sampled`]), in rad.
+    Sampled(std::sync::Arc<crate::sampled::CubicSpline>),
 }
 
 impl JointSpec {
@@ -257,6 +261,8 @@ impl JointSpec {
             Self::Sine(s) => s.derivatives(t),
             Self::PointToPoint(p) => p.derivatives(t),
             Self::WholeStart(w) => w.derivatives(t),
+            Self::Sum(s) => s.derivatives(t),
+            Self::Sampled(s) => s.derivatives(t),
         }
     }
 }

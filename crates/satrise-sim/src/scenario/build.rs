@@ -483,67 +483,73 @@ impl Scenario {
             .trajectory
             .joints
             .iter()
-            .map(|j| match *j {
-                JointTrajectorySpec::Sine {
-                    offset,
-                    amplitude,
-                    omega,
-                    phase,
-                    start_rate,
-                    start_on,
-                    units,
-                    pi,
-                } if start_on == StartOn::Whole || units == AngleUnit::Degrees => {
-                    let k = match units {
-                        AngleUnit::Rad => 1.0,
-                        AngleUnit::Degrees => pi.unwrap_or(std::f64::consts::PI) / 180.0,
-                    };
-                    match start_on {
-                        StartOn::Whole => JointSpec::WholeStart(WholeStartSine {
-                            offset,
-                            amplitude,
-                            omega,
-                            phase,
-                            start_rate,
-                            scale: k,
-                        }),
-                        StartOn::Oscillation => JointSpec::Sine(SmoothSine {
-                            offset: k * offset,
-                            amplitude: k * amplitude,
-                            omega,
-                            phase,
-                            start_rate,
-                        }),
+            .enumerate()
+            .map(|(i, j)| -> Result<JointSpec, ScenarioError> {
+                Ok(match *j {
+                    JointTrajectorySpec::Sine {
+                        offset,
+                        amplitude,
+                        omega,
+                        phase,
+                        start_rate,
+                        start_on,
+                        units,
+                        pi,
+                    } if start_on == StartOn::Whole || units == AngleUnit::Degrees => {
+                        let k = match units {
+                            AngleUnit::Rad => 1.0,
+                            AngleUnit::Degrees => pi.unwrap_or(std::f64::consts::PI) / 180.0,
+                        };
+                        match start_on {
+                            StartOn::Whole => JointSpec::WholeStart(WholeStartSine {
+                                offset,
+                                amplitude,
+                                omega,
+                                phase,
+                                start_rate,
+                                scale: k,
+                            }),
+                            StartOn::Oscillation => JointSpec::Sine(SmoothSine {
+                                offset: k * offset,
+                                amplitude: k * amplitude,
+                                omega,
+                                phase,
+                                start_rate,
+                            }),
+                        }
                     }
-                }
-                JointTrajectorySpec::Sine {
-                    offset,
-                    amplitude,
-                    omega,
-                    phase,
-                    start_rate,
-                    ..
-                } => JointSpec::Sine(SmoothSine {
-                    offset,
-                    amplitude,
-                    omega,
-                    phase,
-                    start_rate,
-                }),
-                JointTrajectorySpec::PointToPoint {
-                    start,
-                    end,
-                    t0,
-                    duration,
-                } => JointSpec::PointToPoint(PointToPoint {
-                    start,
-                    end,
-                    t0,
-                    duration,
-                }),
-                JointTrajectorySpec::Constant { value } => JointSpec::Constant(value),
+                    JointTrajectorySpec::Sine {
+                        offset,
+                        amplitude,
+                        omega,
+                        phase,
+                        start_rate,
+                        ..
+                    } => JointSpec::Sine(SmoothSine {
+                        offset,
+                        amplitude,
+                        omega,
+                        phase,
+                        start_rate,
+                    }),
+                    JointTrajectorySpec::PointToPoint {
+                        start,
+                        end,
+                        t0,
+                        duration,
+                    } => JointSpec::PointToPoint(PointToPoint {
+                        start,
+                        end,
+                        t0,
+                        duration,
+                    }),
+                    JointTrajectorySpec::Constant { value } => JointSpec::Constant(value),
+                    JointTrajectorySpec::Sum { .. } | JointTrajectorySpec::Sampled { .. } => {
+                        super::reference::build_joint(i, j, base, self.simulation.duration)?
+                    }
+                })
             })
-            .collect();
+            .collect::<Result<Vec<_>, _>>()?;
         let dist = if self.disturbance.joints.is_empty() {
             JointDisturbance::zero(n)
         } else if self.disturbance.joints.len() == n {
@@ -636,8 +642,14 @@ impl Scenario {
                         cutoff_hz: sp.cutoff_hz,
                     },
                 };
+                let q_noise_std = crate::snr::q_noise_std(
+                    &sp,
+                    &JointTrajectory::new(joints.clone()),
+                    s.duration,
+                    s.period,
+                )?;
                 let cfg = SensorConfig {
-                    q_noise_std: sp.q_noise_std,
+                    q_noise_std,
                     qdot_noise_std: sp.qdot_noise_std,
                     counts_per_rev: sp.counts_per_rev,
                     velocity,

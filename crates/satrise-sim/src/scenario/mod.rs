@@ -7,6 +7,7 @@
 
 mod build;
 mod overrides;
+mod reference;
 mod spec;
 mod uncertainty;
 mod validate;

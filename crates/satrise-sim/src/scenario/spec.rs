@@ -304,7 +304,7 @@ pub struct TrajectorySpec {
 }
 
 /// One joint's trajectory.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum JointTrajectorySpec {
     /// `offset + amplitude sin(omega t + phase) (1 - exp(-start_rate t^3))`.
@@ -349,6 +349,68 @@ pub enum JointTrajectorySpec {
     Constant {
         /// rad.
         value: f64,
+    },
+    /// A sum of constants and sinusoids, the start factor on the oscillation or on the whole
+    /// reference ([`crate::trajectory_sum`]).
+    Sum {
+        /// The terms, summed.
+        terms: Vec<SumTermSpec>,
+        /// c of the smooth start, 1/s^3 (absent: no smooth start).
+        start_rate: Option<f64>,
+        /// What the start factor multiplies: "oscillation" (default: the sine terms) or
+        /// "whole" (the constants too, `qd(0) = 0`).
+        #[serde(default, skip_serializing_if = "is_default")]
+        start_on: StartOn,
+        /// Unit of the terms' constants and amplitudes: "rad" (default) or "degrees".
+        #[serde(default, skip_serializing_if = "is_default")]
+        units: AngleUnit,
+        /// The value of pi of the degree conversion (only with `units = "degrees"`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pi: Option<f64>,
+    },
+    /// A sampled reference, interpolated by a natural cubic spline ([`crate::sampled`]): either
+    /// `times` and `values`, or a `file` (`.csv` or `.npy`, times in column 0).
+    Sampled {
+        /// Sample times, s, strictly increasing, covering `[0, simulation.duration]`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        times: Option<Vec<f64>>,
+        /// Sample values, in `units`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        values: Option<Vec<f64>>,
+        /// A `.csv` or `.npy` table (relative to the scenario file), instead of `times` and
+        /// `values`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        file: Option<String>,
+        /// The file's column of this joint's values (default 1; column 0 holds the times).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        column: Option<usize>,
+        /// Unit of the values: "rad" (default) or "degrees".
+        #[serde(default, skip_serializing_if = "is_default")]
+        units: AngleUnit,
+        /// The value of pi of the degree conversion (only with `units = "degrees"`).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        pi: Option<f64>,
+    },
+}
+
+/// One term of a `kind = "sum"` trajectory, in the trajectory's unit.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SumTermSpec {
+    /// A constant.
+    Constant {
+        /// rad or degrees.
+        value: f64,
+    },
+    /// `amplitude sin(omega t + phase)`.
+    Sine {
+        /// rad or degrees.
+        amplitude: f64,
+        /// rad/s.
+        omega: f64,
+        /// rad.
+        #[serde(default)]
+        phase: f64,
     },
 }
 
@@ -542,6 +604,13 @@ pub struct SensorSpec {
     /// rad.
     #[serde(default)]
     pub q_noise_std: f64,
+    /// The position noise by its signal-to-noise ratio, dB, instead of `q_noise_std`
+    /// ([`crate::snr`]: against `q_signal_power`, or the desired trajectory's mean square).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub q_noise_snr_db: Option<f64>,
+    /// The signal power `q_noise_snr_db` is relative to, rad^2 (default: measured on `qd`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub q_signal_power: Option<f64>,
     /// rad/s.
     #[serde(default)]
     pub qdot_noise_std: f64,
@@ -607,8 +676,8 @@ impl Scenario {
         Self::from_toml(DEFAULT_SCENARIO)
     }
 
-    /// The same scenario with its relative paths (URDF files of the plant and the model)
-    /// joined to `base`, so that it runs the same from any directory: what `satrise run`
+    /// The same scenario with its relative paths (URDF files of the plant and the model, the
+    /// files of sampled trajectories) joined to `base`, so that it runs the same from any directory: what `satrise run`
     /// writes as `scenario.toml`.
     ///
     /// # Example
@@ -630,6 +699,14 @@ impl Scenario {
         resolve(&mut s.plant);
         if let Some(p) = s.model.plant.as_mut() {
             resolve(p);
+        }
+        for j in &mut s.trajectory.joints {
+            if let JointTrajectorySpec::Sampled {
+                file: Some(file), ..
+            } = j
+            {
+                *file = base.join(&*file).display().to_string();
+            }
         }
         s
     }

@@ -5,7 +5,9 @@
 //! arm) stay with that constructor, so there is one rule per value.
 
 use super::ScenarioError;
-use super::spec::{AngleUnit, JointTrajectorySpec, ModeSpec, PlantSpec, Scenario, TermSpec};
+use super::spec::{
+    AngleUnit, JointTrajectorySpec, ModeSpec, PlantSpec, Scenario, SumTermSpec, TermSpec,
+};
 
 fn invalid(key: String, message: &str) -> ScenarioError {
     ScenarioError::Invalid {
@@ -37,6 +39,21 @@ fn finite(key: impl FnOnce() -> String, x: f64) -> Result<(), ScenarioError> {
         Ok(())
     } else {
         Err(invalid(key(), "must be finite"))
+    }
+}
+
+/// `pi` only with degrees, and then positive.
+fn unit_pi(
+    key: &dyn Fn(&str) -> String,
+    units: AngleUnit,
+    pi: Option<f64>,
+) -> Result<(), ScenarioError> {
+    match (units, pi) {
+        (AngleUnit::Rad, Some(_)) => {
+            Err(invalid(key("pi"), "is used only with units = \"degrees\""))
+        }
+        (AngleUnit::Degrees, Some(p)) => positive(|| key("pi"), p),
+        _ => Ok(()),
     }
 }
 
@@ -132,7 +149,95 @@ impl Scenario {
                     positive(|| key("duration"), duration)?;
                 }
                 JointTrajectorySpec::Constant { value } => finite(|| key("value"), value)?,
+                JointTrajectorySpec::Sum { .. } | JointTrajectorySpec::Sampled { .. } => {
+                    self.validate_sum_or_sampled(i, j)?;
+                }
             }
+        }
+        Ok(())
+    }
+
+    /// The `sum` and `sampled` trajectory kinds (a sampled file is read and checked when the
+    /// scenario is built).
+    fn validate_sum_or_sampled(
+        &self,
+        i: usize,
+        j: &JointTrajectorySpec,
+    ) -> Result<(), ScenarioError> {
+        let key = |name: &str| format!("trajectory.joints[{i}].{name}");
+        match *j {
+            JointTrajectorySpec::Sum {
+                ref terms,
+                start_rate,
+                units,
+                pi,
+                ..
+            } => {
+                unit_pi(&key, units, pi)?;
+                if terms.is_empty() {
+                    return Err(invalid(key("terms"), "is empty (give at least one term)"));
+                }
+                for (k, term) in terms.iter().enumerate() {
+                    let key = |name: &str| key(&format!("terms[{k}].{name}"));
+                    match *term {
+                        SumTermSpec::Constant { value } => finite(|| key("value"), value)?,
+                        SumTermSpec::Sine {
+                            amplitude,
+                            omega,
+                            phase,
+                        } => {
+                            finite(|| key("amplitude"), amplitude)?;
+                            finite(|| key("omega"), omega)?;
+                            finite(|| key("phase"), phase)?;
+                        }
+                    }
+                }
+                if let Some(c) = start_rate {
+                    nonnegative(|| key("start_rate"), c)?;
+                }
+            }
+            JointTrajectorySpec::Sampled {
+                ref times,
+                ref values,
+                ref file,
+                column,
+                units,
+                pi,
+            } => {
+                unit_pi(&key, units, pi)?;
+                match (times, values, file) {
+                    (Some(t), Some(v), None) => {
+                        if column.is_some() {
+                            return Err(invalid(key("column"), "is used only with file"));
+                        }
+                        crate::sampled::check_table(t, v)
+                            .and_then(|()| {
+                                crate::sampled::check_covers(t, self.simulation.duration)
+                            })
+                            .map_err(|e| invalid(key("times"), &e.0))?;
+                    }
+                    (None, None, Some(_)) => {}
+                    (_, _, Some(_)) => {
+                        return Err(invalid(
+                            key("file"),
+                            "give either file or times and values, not both",
+                        ));
+                    }
+                    (Some(_), None, None) => {
+                        return Err(invalid(key("values"), "is missing (times is given)"));
+                    }
+                    (None, Some(_), None) => {
+                        return Err(invalid(key("times"), "is missing (values is given)"));
+                    }
+                    (None, None, None) => {
+                        return Err(invalid(
+                            key("times"),
+                            "a sampled trajectory needs times and values, or a file",
+                        ));
+                    }
+                }
+            }
+            _ => {}
         }
         Ok(())
     }
