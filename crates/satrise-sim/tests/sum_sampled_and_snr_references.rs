@@ -394,3 +394,24 @@ fn bad_snr_values_are_errors_naming_their_key() {
         "{e}"
     );
 }
+
+/// The noise level 70 dB would give on the authors' TAC 2014 study, under either reading of
+/// the ratio (docs/reproduction.md): `cargo test -p satrise-sim --test
+/// sum_sampled_and_snr_references seventy_db -- --nocapture`.
+#[test]
+fn seventy_db_on_the_authors_reference() {
+    let s = Scenario::from_file(&scenarios().join("tac2014_authors.toml")).unwrap();
+    let built = s.build(&scenarios()).unwrap();
+    let p = satrise_sim::snr::reference_power(
+        &built.trajectory,
+        s.simulation.duration,
+        s.simulation.period,
+    );
+    let measured = satrise_sim::snr::std_for_snr(70.0, p);
+    let unit = satrise_sim::snr::std_for_snr(70.0, 1.0);
+    println!(
+        "tac2014 reference: mean square {p:.6} rad^2; 70 dB -> sigma {measured:.4e} rad (measured), {unit:.4e} rad (1 rad^2)"
+    );
+    assert!(p > 0.1 && p < 2.0, "{p}");
+    assert!((measured / unit - p.sqrt()).abs() < 1e-12);
+}
