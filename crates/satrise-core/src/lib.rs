@@ -82,6 +82,8 @@ extern crate std;
 pub use nalgebra;
 
 pub mod authors;
+#[cfg(doc)]
+mod auto_traits;
 pub mod baselines;
 pub mod conditions;
 pub mod controller;
