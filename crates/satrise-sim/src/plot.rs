@@ -10,11 +10,26 @@
 //! ([`Figure::log_subplot`], for `|e1|` down to its steady state) and can keep an outlying
 //! series (a diverging baseline) from setting its range ([`Figure::clip_outliers`]).
 //!
-//! Kept hand-written rather than plotters (not rebuilt on plotters for a side-by-side here):
-//! the figures need stacked panels on one time axis, per-pixel decimation, outside legends and
-//! clipped outliers, about 700 lines with no font dependency, where plotters' default text
-//! layout needs FreeType (see the `cmaes` note in Cargo.toml); the viewer lays out this
-//! writer's text.
+//! Kept hand-written after a side-by-side with plotters 0.3.7 (SVG backend, `ttf` off, so no
+//! font system is needed; it builds). `scripts/plotters-trial` draws the run's error figure
+//! (two e1 panels, a log |e1| panel, legends right of the data) with plotters; its
+//! `Cargo.toml` has the commands, and both figures were rendered to PNG with `rsvg-convert`
+//! and looked at. On the default run (20 001 samples), what looked worse with plotters:
+//! - plotters' backend coordinates are whole pixels, so the fast e1 transient is drawn as a
+//!   staircase, where this writer's polylines keep sub-pixel coordinates;
+//! - its default labels on the log axis read `9.999999999e-6` and ran into the axis title,
+//!   and a fixed format repeats labels (`-0.2` twice, `-0.0`): readable ticks need the
+//!   tick-decimal logic of `ticks`/`tick_label` here anyway;
+//! - each stacked panel has its own label areas (x labels repeated unless blanked, uneven
+//!   gaps), and legends outside the data had to be placed by hand in a split-off column, as
+//!   here;
+//! - no decimation: 689 953 bytes against 151 360 for this writer's `error.svg` (per-pixel
+//!   first/min/max/last keeps every spike).
+//!
+//! Code: the trial is 81 lines for one figure without decimation, outlier clipping or
+//! adaptive ticks; this module is 594 non-blank, non-comment lines before its tests for every
+//! figure (run, comparison, robustness) with all of those. Rebuilding on plotters would keep
+//! most of that logic and add four crates, for figures that looked worse, so it stays.
 //!
 //! # Example
 //! ```no_run
