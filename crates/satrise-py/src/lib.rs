@@ -16,6 +16,7 @@ pub mod compare;
 pub mod controller;
 pub mod convert;
 pub mod errors;
+pub mod fast;
 pub mod gains;
 pub mod interrupt;
 pub mod own_model;

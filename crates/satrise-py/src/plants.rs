@@ -19,6 +19,7 @@ use satrise_sim::scenario::PlantSpec;
 
 use crate::convert;
 use crate::errors;
+use crate::fast;
 
 /// A rigid-body plant `M(q) q'' + Vm(q, q') q' + G(q) + F(q') = tau` in SI units. Vectors
 /// have shape (dof,), matrices (dof, dof). Not constructed directly: use `TwoLinkArm`,
@@ -58,12 +59,32 @@ impl Plant {
     }
 
     fn vec(&self, py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<DVector<f64>> {
-        convert::vector(py, obj, name, self.inner.dof(), true)
+        fast::vector(py, obj, name, self.inner.dof())
     }
 
     fn square(&self) -> DMatrix<f64> {
         let n = self.inner.dof();
         DMatrix::zeros(n, n)
+    }
+
+    /// A URDF robot's `M(q)` straight from the CRBA's workspace (no intermediate matrix);
+    /// None for the other plants.
+    fn urdf_mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &DVector<f64>,
+    ) -> Option<PyResult<Bound<'py, PyArray2<f64>>>> {
+        self.with_workspace(|ws| match (&self.inner, ws) {
+            (AnyPlant::Urdf(p), AnyWorkspace::Urdf(data)) => {
+                robot::crba(p.model(), data, q).ok()?;
+                let m = data.mass_matrix();
+                Some(
+                    checked(py, (), m.iter(), "mass_matrix", "M(q)")
+                        .map(|()| fast::symmetric_array(py, m)),
+                )
+            }
+            _ => None,
+        })
     }
 }
 
@@ -106,20 +127,59 @@ impl Plant {
         self.inner.dof()
     }
 
-    /// The inertia matrix `M(q)`, shape (dof, dof).
+    /// The inertia matrix `M(q)` (symmetric positive definite).
+    ///
+    /// Parameters
+    /// ----------
+    /// q : array_like, shape (dof,)
+    ///     Joint positions (rad or m).
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray, shape (dof, dof)
+    ///     `M(q)`, a new array.
+    ///
+    /// Raises
+    /// ------
+    /// ShapeError
+    ///     An input (or `out`) of the wrong shape.
+    /// InputError
+    ///     A NaN/inf or non-numeric input, or a result that overflowed.
     fn mass_matrix<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = self.vec(py, q, "q")?;
+        if let Some(m) = self.urdf_mass_matrix(py, &q) {
+            return m;
+        }
         let mut out = self.square();
         self.with_workspace(|ws| self.inner.mass_matrix(ws, &q, &mut out));
         checked(py, (), out.iter(), "mass_matrix", "M(q)")?;
-        Ok(convert::to_array2(py, &out))
+        Ok(fast::matrix_array(py, &out))
     }
 
-    /// `Mdot(q, qdot) = sum_k dM/dq_k qdot_k`, shape (dof, dof).
+    /// `Mdot(q, qdot) = sum_k dM/dq_k qdot_k`.
+    ///
+    /// Parameters
+    /// ----------
+    /// q : array_like, shape (dof,)
+    ///     Joint positions (rad or m).
+    /// qdot : array_like, shape (dof,)
+    ///     Joint velocities.
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray, shape (dof, dof)
+    ///     `Mdot(q, qdot)`.
+    ///
+    /// Raises
+    /// ------
+    /// ShapeError
+    ///     An input (or `out`) of the wrong shape.
+    /// InputError
+    ///     A NaN/inf or non-numeric input, or a result that overflowed.
     fn mass_matrix_dot<'py>(
         &self,
         py: Python<'py>,
@@ -131,11 +191,30 @@ impl Plant {
         let mut out = self.square();
         self.with_workspace(|ws| self.inner.mass_matrix_dot(ws, &q, &qdot, &mut out));
         checked(py, (), out.iter(), "mass_matrix_dot", "Mdot(q, qdot)")?;
-        Ok(convert::to_array2(py, &out))
+        Ok(fast::matrix_array(py, &out))
     }
 
     /// The centripetal-Coriolis matrix `Vm(q, qdot)` (Christoffel-consistent: `Mdot - 2 Vm`
-    /// is skew-symmetric), shape (dof, dof).
+    /// is skew-symmetric).
+    ///
+    /// Parameters
+    /// ----------
+    /// q : array_like, shape (dof,)
+    ///     Joint positions (rad or m).
+    /// qdot : array_like, shape (dof,)
+    ///     Joint velocities.
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray, shape (dof, dof)
+    ///     `Vm(q, qdot)`.
+    ///
+    /// Raises
+    /// ------
+    /// ShapeError
+    ///     An input (or `out`) of the wrong shape.
+    /// InputError
+    ///     A NaN/inf or non-numeric input, or a result that overflowed.
     fn coriolis_matrix<'py>(
         &self,
         py: Python<'py>,
@@ -163,10 +242,29 @@ impl Plant {
             Ok(())
         })?;
         checked(py, (), out.iter(), "coriolis_matrix", "Vm(q, qdot)")?;
-        Ok(convert::to_array2(py, &out))
+        Ok(fast::matrix_array(py, &out))
     }
 
-    /// `Vm(q, qdot) qdot`, shape (dof,).
+    /// `Vm(q, qdot) qdot`.
+    ///
+    /// Parameters
+    /// ----------
+    /// q : array_like, shape (dof,)
+    ///     Joint positions (rad or m).
+    /// qdot : array_like, shape (dof,)
+    ///     Joint velocities.
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray, shape (dof,)
+    ///     `Vm(q, qdot) qdot`.
+    ///
+    /// Raises
+    /// ------
+    /// ShapeError
+    ///     An input (or `out`) of the wrong shape.
+    /// InputError
+    ///     A NaN/inf or non-numeric input, or a result that overflowed.
     fn coriolis_product<'py>(
         &self,
         py: Python<'py>,
@@ -181,7 +279,24 @@ impl Plant {
         Ok(convert::to_array1(py, &out))
     }
 
-    /// The gravity vector `G(q)`, shape (dof,).
+    /// The gravity vector `G(q)`.
+    ///
+    /// Parameters
+    /// ----------
+    /// q : array_like, shape (dof,)
+    ///     Joint positions (rad or m).
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray, shape (dof,)
+    ///     `G(q)`, a new array.
+    ///
+    /// Raises
+    /// ------
+    /// ShapeError
+    ///     An input (or `out`) of the wrong shape.
+    /// InputError
+    ///     A NaN/inf or non-numeric input, or a result that overflowed.
     fn gravity<'py>(
         &self,
         py: Python<'py>,
@@ -194,7 +309,24 @@ impl Plant {
         Ok(convert::to_array1(py, &out))
     }
 
-    /// The smooth friction `F(qdot) = fd qdot + fs tanh(k qdot)`, shape (dof,).
+    /// The smooth friction `F(qdot) = fd qdot + fs tanh(k qdot)`.
+    ///
+    /// Parameters
+    /// ----------
+    /// qdot : array_like, shape (dof,)
+    ///     Joint velocities.
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray, shape (dof,)
+    ///     `F(qdot)`.
+    ///
+    /// Raises
+    /// ------
+    /// ShapeError
+    ///     An input (or `out`) of the wrong shape.
+    /// InputError
+    ///     A NaN/inf or non-numeric input, or a result that overflowed.
     fn friction<'py>(
         &self,
         py: Python<'py>,
@@ -207,7 +339,28 @@ impl Plant {
         Ok(convert::to_array1(py, &out))
     }
 
-    /// Inverse dynamics with friction, `tau = M qddot + Vm qdot + G + F`, shape (dof,).
+    /// Inverse dynamics with friction, `tau = M qddot + Vm qdot + G + F`.
+    ///
+    /// Parameters
+    /// ----------
+    /// q : array_like, shape (dof,)
+    ///     Joint positions (rad or m).
+    /// qdot : array_like, shape (dof,)
+    ///     Joint velocities.
+    /// qddot : array_like, shape (dof,)
+    ///     Joint accelerations.
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray, shape (dof,)
+    ///     `tau`.
+    ///
+    /// Raises
+    /// ------
+    /// ShapeError
+    ///     An input (or `out`) of the wrong shape.
+    /// InputError
+    ///     A NaN/inf or non-numeric input, or a result that overflowed.
     fn inverse_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -226,8 +379,28 @@ impl Plant {
         Ok(convert::to_array1(py, &out))
     }
 
-    /// Forward dynamics: `qddot` solving `M qddot = tau - Vm qdot - G - F`, shape (dof,).
-    /// Raises `InputError` when `M(q)` cannot be factorised.
+    /// Forward dynamics: `qddot` solving `M qddot = tau - Vm qdot - G - F`.
+    ///
+    /// Parameters
+    /// ----------
+    /// q : array_like, shape (dof,)
+    ///     Joint positions (rad or m).
+    /// qdot : array_like, shape (dof,)
+    ///     Joint velocities.
+    /// tau : array_like, shape (dof,)
+    ///     Joint torques (N m or N).
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray, shape (dof,)
+    ///     `qddot`, a new array.
+    ///
+    /// Raises
+    /// ------
+    /// ShapeError
+    ///     An input (or `out`) of the wrong shape.
+    /// InputError
+    ///     A NaN/inf input, an `M(q)` that cannot be factorised, or an overflow.
     fn forward_dynamics<'py>(
         &self,
         py: Python<'py>,
@@ -268,7 +441,26 @@ impl Plant {
         }
     }
 
-    /// Total mechanical energy (kinetic plus potential), J.
+    /// Total mechanical energy (kinetic plus potential).
+    ///
+    /// Parameters
+    /// ----------
+    /// q : array_like, shape (dof,)
+    ///     Joint positions (rad or m).
+    /// qdot : array_like, shape (dof,)
+    ///     Joint velocities.
+    ///
+    /// Returns
+    /// -------
+    /// float
+    ///     The energy (J).
+    ///
+    /// Raises
+    /// ------
+    /// ShapeError
+    ///     An input (or `out`) of the wrong shape.
+    /// InputError
+    ///     A NaN/inf or non-numeric input, or a result that overflowed.
     fn energy(
         &self,
         py: Python<'_>,
@@ -309,6 +501,20 @@ impl Plant {
 
 /// The planar two-link direct-drive arm (no gravity); parameters default to the
 /// literature's values (`p1 = 3.473, p2 = 0.196, p3 = 0.242` kg m^2, friction `fd`, `fs`).
+///
+/// Parameters
+/// ----------
+/// p1, p2, p3 : float, optional
+///     The inertia parameters (kg m^2), `> 0` with `p1 p2 > (p2 + p3)^2`.
+/// fd, fs : sequence of 2 float, optional
+///     Viscous (N m s) and Coulomb (N m) friction per joint, `>= 0`.
+/// friction_sharpness : float, optional
+///     k of `tanh(k qdot)` in the Coulomb term, `>= 0`.
+///
+/// Raises
+/// ------
+/// InputError
+///     A parameter out of range.
 #[pyclass(module = "satrise._satrise", name = "TwoLinkArm", extends = Plant, frozen)]
 #[derive(Debug)]
 pub struct TwoLinkArm;
@@ -362,6 +568,20 @@ impl TwoLinkArm {
 
 /// A 1-DoF pendulum: a uniform rod of `length` (m) and `mass` (kg) under `gravity` (m/s^2;
 /// 0 for a rotary joint on a vertical axis), with viscous (N m s) and Coulomb (N m) friction.
+///
+/// Parameters
+/// ----------
+/// length, mass : float
+///     The rod's length (m) and mass (kg), `> 0`.
+/// viscous, coulomb : float, default 0.0
+///     Friction (N m s, N m), finite and `>= 0`.
+/// gravity : float, default 9.81
+///     m/s^2, finite.
+///
+/// Raises
+/// ------
+/// InputError
+///     A parameter out of range.
 #[pyclass(module = "satrise._satrise", name = "Pendulum", extends = Plant, frozen)]
 #[derive(Debug)]
 pub struct Pendulum;
@@ -476,6 +696,19 @@ fn link_spec(
 }
 
 /// An n-link planar arm of uniform rods in a vertical plane (angles from hanging down).
+///
+/// Parameters
+/// ----------
+/// links : list of dict or tuple
+///     Base first, non-empty: dicts `{"length": m, "mass": kg, "viscous": N m s,
+///     "coulomb": N m}` or tuples `(length, mass[, viscous, coulomb])`.
+/// gravity : float, default 9.81
+///     m/s^2.
+///
+/// Raises
+/// ------
+/// InputError
+///     An empty list or a bad link.
 #[pyclass(module = "satrise._satrise", name = "NLinkArm", extends = Plant, frozen)]
 #[derive(Debug)]
 pub struct NLinkArm;
@@ -602,13 +835,37 @@ impl UrdfRobot {
 
 #[pymethods]
 impl UrdfRobot {
-    /// Loads the URDF file at `path`. `actuated`: the joints to keep (default: every movable
-    /// joint not locked); `locked`: joints fixed at the given values; `gravity` (m/s^2) in
-    /// the root frame; `friction_sharpness` k of `tanh(k qdot)` (0 turns the Coulomb term
-    /// off); `joint_order`: `"urdf"` (the file's depth-first order) or `"pinocchio"`
-    /// (Pinocchio's `model.names[1:]`); `accept_indefinite_inertia`: load links whose
-    /// rotational inertia is not positive semidefinite, as Pinocchio does, with a message in
-    /// `warnings` (M(q) may then be indefinite). Raises `UrdfError`.
+    /// Loads the URDF file at `path`.
+    ///
+    /// Parameters
+    /// ----------
+    /// path : str or os.PathLike
+    ///     The URDF file.
+    /// actuated : list of str, optional
+    ///     The joints to keep (default: every movable joint not locked).
+    /// locked : dict of str to float, optional
+    ///     Joints fixed at the given values.
+    /// gravity : array_like, shape (3,), optional
+    ///     Gravity (m/s^2) in the root frame.
+    /// friction_sharpness : float, optional
+    ///     k of `tanh(k qdot)` (0 turns the Coulomb term off).
+    /// joint_order : {"urdf", "pinocchio"}, default "urdf"
+    ///     The file's depth-first order, or Pinocchio's `model.names[1:]`.
+    /// accept_indefinite_inertia : bool, default False
+    ///     Load links whose rotational inertia is not positive semidefinite, as Pinocchio does,
+    ///     with a message in `warnings` (M(q) may then be indefinite).
+    ///
+    /// Returns
+    /// -------
+    /// UrdfRobot
+    ///     The robot.
+    ///
+    /// Raises
+    /// ------
+    /// UrdfError
+    ///     The file cannot be read or parsed, or describes an unsupported robot.
+    /// InputError
+    ///     A bad option (e.g. an unknown `joint_order`).
     #[staticmethod]
     #[pyo3(signature = (path, *, actuated=None, locked=None, gravity=None, friction_sharpness=None, joint_order="urdf", accept_indefinite_inertia=false))]
     #[allow(clippy::too_many_arguments)]
@@ -637,7 +894,37 @@ impl UrdfRobot {
         Py::new(py, init)
     }
 
-    /// Parses URDF text; options as `from_file`. Raises `UrdfError`.
+    /// Parses URDF text (options as `from_file`).
+    ///
+    /// Parameters
+    /// ----------
+    /// xml : str
+    ///     The URDF text.
+    /// actuated : list of str, optional
+    ///     The joints to keep (default: every movable joint not locked).
+    /// locked : dict of str to float, optional
+    ///     Joints fixed at the given values.
+    /// gravity : array_like, shape (3,), optional
+    ///     Gravity (m/s^2) in the root frame.
+    /// friction_sharpness : float, optional
+    ///     k of `tanh(k qdot)` (0 turns the Coulomb term off).
+    /// joint_order : {"urdf", "pinocchio"}, default "urdf"
+    ///     The file's depth-first order, or Pinocchio's `model.names[1:]`.
+    /// accept_indefinite_inertia : bool, default False
+    ///     Load links whose rotational inertia is not positive semidefinite, as Pinocchio does,
+    ///     with a message in `warnings` (M(q) may then be indefinite).
+    ///
+    /// Returns
+    /// -------
+    /// UrdfRobot
+    ///     The robot.
+    ///
+    /// Raises
+    /// ------
+    /// UrdfError
+    ///     The file cannot be read or parsed, or describes an unsupported robot.
+    /// InputError
+    ///     A bad option (e.g. an unknown `joint_order`).
     #[staticmethod]
     #[pyo3(signature = (xml, *, actuated=None, locked=None, gravity=None, friction_sharpness=None, joint_order="urdf", accept_indefinite_inertia=false))]
     #[allow(clippy::too_many_arguments)]
@@ -719,8 +1006,28 @@ impl UrdfRobot {
         convert::slice_array(py, Self::model(&slf).map_or(&[], |m| m.upper_limits()))
     }
 
-    /// Rigid-body inverse dynamics without friction, `tau = M qddot + C qdot + G` (RNEA),
-    /// shape (dof,).
+    /// Rigid-body inverse dynamics without friction, `tau = M qddot + C qdot + G` (RNEA).
+    ///
+    /// Parameters
+    /// ----------
+    /// q : array_like, shape (dof,)
+    ///     Joint positions (rad or m).
+    /// qdot : array_like, shape (dof,)
+    ///     Joint velocities.
+    /// qddot : array_like, shape (dof,)
+    ///     Joint accelerations.
+    ///
+    /// Returns
+    /// -------
+    /// numpy.ndarray, shape (dof,)
+    ///     `tau`, a new array.
+    ///
+    /// Raises
+    /// ------
+    /// ShapeError
+    ///     An input (or `out`) of the wrong shape.
+    /// InputError
+    ///     A NaN/inf or non-numeric input, or a result that overflowed.
     fn rnea<'py>(
         slf: PyRef<'py, Self>,
         py: Python<'py>,
@@ -732,9 +1039,9 @@ impl UrdfRobot {
             return Err(errors::input(py, "not a URDF robot"));
         };
         let n = model.dof();
-        let q = convert::vector(py, q, "q", n, true)?;
-        let qdot = convert::vector(py, qdot, "qdot", n, true)?;
-        let qddot = convert::vector(py, qddot, "qddot", n, true)?;
+        let q = fast::vector(py, q, "q", n)?;
+        let qdot = fast::vector(py, qdot, "qdot", n)?;
+        let qddot = fast::vector(py, qddot, "qddot", n)?;
         slf.as_super().with_workspace(|ws| {
             let AnyWorkspace::Urdf(data) = ws else {
                 return Err(errors::input(py, "not a URDF robot"));
