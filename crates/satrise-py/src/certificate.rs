@@ -112,6 +112,11 @@ fn joints<'py>(
 }
 
 /// Whether the extension was built with the `sdp` feature (the certificate functions work).
+///
+/// Returns
+/// -------
+/// bool
+///     True when `certificate` and `design_gains(..., max_decay=True)` are available.
 #[pyfunction]
 pub fn has_sdp() -> bool {
     cfg!(feature = "sdp")

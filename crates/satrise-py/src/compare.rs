@@ -129,14 +129,26 @@ impl Comparison {
     }
 
     /// The Markdown table `satrise compare` prints.
+    ///
+    /// Returns
+    /// -------
+    /// str
+    ///     One row per controller.
     fn table(&self) -> String {
         compare::table(&self.rows)
     }
 
     /// Writes the overlay plot of `satrise compare` (e1 and u of every controller) as SVG.
     ///
-    /// # Errors
-    /// `OSError` when the file cannot be written.
+    /// Parameters
+    /// ----------
+    /// path : str or os.PathLike
+    ///     The file to write.
+    ///
+    /// Raises
+    /// ------
+    /// OSError
+    ///     The file cannot be written.
     fn write_svg(&self, path: PathBuf) -> PyResult<()> {
         compare::write_overlay(&self.rows, &path).map_err(|e| {
             pyo3::exceptions::PyOSError::new_err(format!("cannot write {}: {e}", path.display()))

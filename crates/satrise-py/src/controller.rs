@@ -14,6 +14,18 @@ use crate::errors;
 use crate::gains::Gains;
 
 /// The saturated RISE controller (eqs. 14-15), discretised on `w = Tanh(v)`, `s = Tanh(ef)`.
+///
+/// Parameters
+/// ----------
+/// gains : Gains
+///     The controller gains.
+/// law : {"derived", "as_printed"}, default "derived"
+///     The update law: "as_printed" is the paper's eq. (15) as printed.
+///
+/// Raises
+/// ------
+/// InputError
+///     An unknown `law`.
 #[pyclass(module = "satrise._satrise", name = "Controller")]
 #[derive(Debug, Clone)]
 pub struct Controller {

@@ -14,6 +14,27 @@ use crate::convert;
 use crate::errors;
 
 /// Validated controller gains (eqs. 7-9, 14-15). Immutable.
+///
+/// Parameters
+/// ----------
+/// alpha1, alpha2 : float
+///     The error gains of (6)-(7), > 0.
+/// alpha3 : float or sequence of float
+///     One number, or one per joint (`A3 = diag(alpha3_i)` in (8)), > 0.
+/// gamma1 : float or sequence of float
+///     The torque bound `|u_i| <= gamma1_i` (N m): one per joint, or one number for `dof`
+///     joints.
+/// gamma2, beta : float
+///     The gains of (14)-(15), > 0.
+/// dof : int, optional
+///     The number of joints when `gamma1` is a number.
+///
+/// Raises
+/// ------
+/// GainError
+///     A NaN, infinite, zero or negative gain.
+/// ShapeError
+///     A bad `gamma1` or `alpha3` shape.
 #[pyclass(module = "satrise._satrise", name = "Gains", frozen, eq)]
 #[derive(Debug, Clone, PartialEq)]
 pub struct Gains {

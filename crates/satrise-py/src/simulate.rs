@@ -280,16 +280,40 @@ impl SimResult {
         self.duration
     }
     /// The log as CSV, exactly as `satrise run` writes `log.csv`.
+    ///
+    /// Returns
+    /// -------
+    /// str
+    ///     The CSV text, header first.
     fn to_csv(&self) -> String {
         self.inner.log.to_csv()
     }
     /// The summary table `satrise run` prints.
+    ///
+    /// Parameters
+    /// ----------
+    /// name : str, default "python"
+    ///     The run's name in the table.
+    ///
+    /// Returns
+    /// -------
+    /// str
+    ///     The table.
     #[pyo3(signature = (name="python"))]
     fn summary(&self, name: &str) -> String {
         satrise_sim::cli::summary(name, &self.inner)
     }
-    /// The log as a pandas DataFrame, one column per column of `log.csv` (`t`, `q_0`, ...);
-    /// ImportError naming the extra `satrise[pandas]` without pandas.
+    /// The log as a pandas DataFrame, one column per column of `log.csv` (`t`, `q_0`, ...).
+    ///
+    /// Returns
+    /// -------
+    /// pandas.DataFrame
+    ///     One row per logged sample.
+    ///
+    /// Raises
+    /// ------
+    /// ImportError
+    ///     pandas is missing (it names the extra `satrise[pandas]`).
     fn to_pandas<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
         display(slf.as_any(), "sim_result_frame")
     }

@@ -60,7 +60,20 @@ def _finish(fig: Figure, path: PathLike | None) -> Figure:
 
 
 def tracking(result: SimResult, path: PathLike | None = None) -> Figure:
-    """Desired ``qd`` and actual ``q`` (rad) of each joint against time."""
+    """Desired ``qd`` and actual ``q`` (rad) of each joint against time.
+
+    Parameters
+    ----------
+    result : SimResult
+        The run to plot.
+    path : str or os.PathLike, optional
+        Where to save the figure (format from the suffix); not saved when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (close it with ``matplotlib.pyplot.close`` when done).
+    """
     fig, axes = _figure(result.dof, "tracking")
     t, q, qd = result.t, result.q, result.qd
     for i, ax in enumerate(axes):
@@ -74,7 +87,20 @@ def tracking(result: SimResult, path: PathLike | None = None) -> Figure:
 
 def error(result: SimResult, path: PathLike | None = None) -> Figure:
     """Tracking error ``e1 = qd - q`` (rad) of each joint against time, and below, ``|e1|``
-    of every joint on a log axis."""
+    of every joint on a log axis.
+
+    Parameters
+    ----------
+    result : SimResult
+        The run to plot.
+    path : str or os.PathLike, optional
+        Where to save the figure (format from the suffix); not saved when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (close it with ``matplotlib.pyplot.close`` when done).
+    """
     import numpy as np
 
     fig, axes = _figure(result.dof + 1, "tracking error e1 = qd - q")
@@ -96,7 +122,20 @@ def error(result: SimResult, path: PathLike | None = None) -> Figure:
 
 
 def torque(result: SimResult, path: PathLike | None = None) -> Figure:
-    """Applied torque ``u`` (N m) of each joint with the a-priori bound ``+-gamma1``."""
+    """Applied torque ``u`` (N m) of each joint with the a-priori bound ``+-gamma1``.
+
+    Parameters
+    ----------
+    result : SimResult
+        The run to plot.
+    path : str or os.PathLike, optional
+        Where to save the figure (format from the suffix); not saved when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (close it with ``matplotlib.pyplot.close`` when done).
+    """
     fig, axes = _figure(result.dof, "torque and its bound")
     t, u, limit = result.t, result.u, result.limit
     for i, ax in enumerate(axes):
@@ -112,7 +151,22 @@ def torque(result: SimResult, path: PathLike | None = None) -> Figure:
 def lyapunov(result: SimResult, path: PathLike | None = None) -> Figure:
     """The monitor's ``V_L`` (31) and ``P`` (29) against time.
 
-    Raises ``ValueError`` when the run had no monitor (``simulation.monitor = false``).
+    Parameters
+    ----------
+    result : SimResult
+        The run to plot.
+    path : str or os.PathLike, optional
+        Where to save the figure (format from the suffix); not saved when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (close it with ``matplotlib.pyplot.close`` when done).
+
+    Raises
+    ------
+    ValueError
+        The run had no monitor (``simulation.monitor = false``).
     """
     mon = result.monitor
     if mon is None:
@@ -132,7 +186,22 @@ def lyapunov(result: SimResult, path: PathLike | None = None) -> Figure:
 
 def save_all(result: SimResult, directory: PathLike, suffix: str = ".png") -> list[Path]:
     """Writes ``tracking``, ``error``, ``torque`` and (with a monitor) ``lyapunov`` into
-    ``directory`` (created if needed) and returns the paths."""
+    ``directory`` (created if needed).
+
+    Parameters
+    ----------
+    result : SimResult
+        The run to plot.
+    directory : str or os.PathLike
+        The folder to write into.
+    suffix : str, default ".png"
+        The file suffix, which sets the format (``".svg"``, ``".pdf"``, ...).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
     plt = _pyplot()
     out = Path(directory)
     out.mkdir(parents=True, exist_ok=True)
