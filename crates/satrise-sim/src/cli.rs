@@ -80,7 +80,8 @@ pub enum Command {
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
-        /// Choose the controller's model (nominal, upper or scaled M) so that the whole set
+        /// Choose the controller's model (nominal, upper or scaled M) and gains (the
+        /// scenario's, or designed for the bounds over the whole set) so that the whole set
         /// passes, verified by the robustness run; write `designed.toml`.
         #[arg(long)]
         design: bool,
@@ -405,6 +406,33 @@ fn robustness_cmd(
     let report = if design {
         let d = rb::design(&scenario, &base, cancel, &mut bar).map_err(|e| e.to_string())?;
         let _ = writeln!(out, "scenario: {name}");
+        if let Some(b) = &d.set_bounds {
+            let _ = writeln!(
+                out,
+                "bounds over the set (safety {}): m_lower = {:.4}, zeta_Nd1 = {:.3}, zeta_Nd2 = {:.3}",
+                crate::admissible::SAFETY,
+                b.m_lower,
+                b.zeta_nd1,
+                b.zeta_nd2
+            );
+        }
+        match (&d.set_gains, &d.gains_error) {
+            (Some(g), _) => {
+                let _ = writeln!(
+                    out,
+                    "gains designed for the set: alpha1 = {}, alpha2 = {}, alpha3 = {:?}, gamma2 = {}, beta = {}",
+                    g.alpha1(),
+                    g.alpha2(),
+                    g.alpha3().as_slice(),
+                    g.gamma2(),
+                    g.beta()
+                );
+            }
+            (None, Some(e)) => {
+                let _ = writeln!(out, "no gains designed for the set: {e}");
+            }
+            (None, None) => {}
+        }
         for (what, r) in &d.tried {
             let passed = r.cases.iter().filter(|c| c.passed).count();
             let _ = writeln!(out, "{what}: {passed} of {} cases pass", r.cases.len());

@@ -14,14 +14,17 @@ use std::path::Path;
 use std::sync::atomic::AtomicBool;
 
 use crate::any_plant::AnyPlant;
+use crate::assumptions::{AssumptionFailure, failing_assumptions, inertia_mismatch};
 use crate::plot::Figure;
 use crate::robot::Payload;
 use crate::scenario::{
-    PayloadSpec, PayloadTarget, SamplingSpec, Scenario, ScenarioError, UncertaintySpec,
-    add_payloads, scale_inertias,
+    ControllerKind, LawSpec, PayloadSpec, PayloadTarget, PerJoint, SamplingSpec, Scenario,
+    ScenarioError, UncertaintySpec, add_payloads, scale_inertias,
 };
 use crate::simulate::{RunControl, SimError};
 use crate::sink::MemorySink;
+use nalgebra::Dyn;
+use satrise_core::{Bounds, DesignSpec, Gains, design_gains};
 
 /// At most this many cases in a set.
 pub const MAX_CASES: usize = 10_000;
@@ -56,6 +59,13 @@ pub struct CaseResult {
     pub passed: bool,
     /// Why the run failed (diverged, ...), if it did.
     pub error: Option<String>,
+    /// The paper's assumptions this case breaks by construction
+    /// ([`crate::assumptions::failing_assumptions`] of the case's plant and the controller's
+    /// model): Assumption 4 whenever the model's `M` differs from the plant's.
+    pub assumptions: Vec<AssumptionFailure>,
+    /// The largest relative difference of the model's `M` from the plant's
+    /// ([`crate::assumptions::inertia_mismatch`]; `None`: different numbers of joints).
+    pub inertia_mismatch: Option<f64>,
 }
 
 /// The robustness report.
@@ -77,6 +87,9 @@ pub struct RobustnessReport {
     /// Range of `inertia_scale` around the one nearest 1 over which every case passes
     /// (`None`: no such range in the set, or that case fails).
     pub tolerated_scale: Option<[f64; 2]>,
+    /// For each link of `link_inertia_scale`, the range of its scale around the value
+    /// nearest 1 over which every case passes (`None`: that case fails).
+    pub tolerated_link_scales: Vec<(String, Option<[f64; 2]>)>,
 }
 
 impl RobustnessReport {
@@ -319,8 +332,39 @@ pub fn robustness(
     cancel: Option<&AtomicBool>,
     progress: &mut dyn FnMut(f64),
 ) -> Result<RobustnessReport, ScenarioError> {
+    let results = robustness_cases(scenario, base, None, cancel, progress)?;
+    report_of(scenario, base, results)
+}
+
+/// Runs the cases of the set with the given indices (into [`cases`]; `None`: every case),
+/// in that order, as [`robustness`] runs them: the pieces of a distributed run (Python's
+/// `satrise.robustness(..., client=...)`), put together by [`report_of`].
+///
+/// # Errors
+/// As [`robustness`]; [`ScenarioError::Invalid`] with key `cases` for an index past the set.
+pub fn robustness_cases(
+    scenario: &Scenario,
+    base: &Path,
+    indices: Option<&[usize]>,
+    cancel: Option<&AtomicBool>,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Vec<CaseResult>, ScenarioError> {
     let u = uncertainty(scenario)?;
-    let set = cases(u)?;
+    let all = cases(u)?;
+    let set: Vec<Case> = match indices {
+        None => all,
+        Some(ix) => ix
+            .iter()
+            .map(|&i| {
+                all.get(i).cloned().ok_or_else(|| {
+                    invalid(
+                        "cases",
+                        format!("index {i} is past the set's {} cases", all.len()),
+                    )
+                })
+            })
+            .collect::<Result<_, _>>()?,
+    };
     let probe = scenario.build(base)?;
     if probe.external.is_some() {
         return Err(invalid(
@@ -335,16 +379,16 @@ pub fn robustness(
         apply_case(u, case, &mut p)?;
         plants.push(p);
     }
-    let threshold = probe.options.metrics.saturation_threshold;
     let total = set.len().max(1);
     let mut out = Vec::with_capacity(set.len());
     for (k, (case, plant)) in set.into_iter().zip(plants).enumerate() {
         let mut built = scenario.build(base)?;
         built.plant = plant;
+        // The monitor compares model and plant; it is off for the set's runs. What the
+        // theorem needs and a case breaks is reported instead (Assumption 4, issue #15).
         built.options.monitor = false;
-        // The monitor compares model and plant; it is off for the set's runs.
-        // (Where issue #15's "model differs from plant: Assumption 4 fails" flag would be
-        // raised for every case whose plant differs from the model.)
+        let assumptions = failing_assumptions(&built);
+        let mismatch = inertia_mismatch(&built);
         let mut sink = MemorySink::default();
         let mut case_progress = |f: f64| progress((k as f64 + f) / total as f64);
         let run = built.run_into(
@@ -373,6 +417,8 @@ pub fn robustness(
                     max_torque_ratio: ratio,
                     passed: worst <= u.tolerance && m.saturation_share <= u.max_bound_share,
                     error: None,
+                    assumptions,
+                    inertia_mismatch: mismatch,
                 }
             }
             Err(ScenarioError::Simulation(SimError::Cancelled { t })) => {
@@ -387,12 +433,52 @@ pub fn robustness(
                 max_torque_ratio: f64::NAN,
                 passed: false,
                 error: Some(e.to_string()),
+                assumptions,
+                inertia_mismatch: mismatch,
             },
         };
         out.push(result);
     }
     progress(1.0);
-    Ok(report(u, threshold, out))
+    Ok(out)
+}
+
+/// The assumptions a case breaks and the model's inertia mismatch there.
+pub type CaseAssumptions = (Vec<AssumptionFailure>, Option<f64>);
+
+/// For each case of the set, in order: the assumptions it breaks and the model's inertia
+/// mismatch, as [`robustness_cases`] records them (without running anything).
+///
+/// # Errors
+/// As [`robustness`].
+pub fn case_assumptions(
+    scenario: &Scenario,
+    base: &Path,
+) -> Result<Vec<CaseAssumptions>, ScenarioError> {
+    let u = uncertainty(scenario)?;
+    let mut out = Vec::new();
+    for case in cases(u)? {
+        let mut built = scenario.build(base)?;
+        apply_case(u, &case, &mut built.plant)?;
+        out.push((failing_assumptions(&built), inertia_mismatch(&built)));
+    }
+    Ok(out)
+}
+
+/// The report of the whole set from its cases' results, in the set's order (as
+/// [`robustness_cases`] with every index returns them).
+///
+/// # Errors
+/// As [`validate`], or when the scenario cannot be built.
+pub fn report_of(
+    scenario: &Scenario,
+    base: &Path,
+    results: Vec<CaseResult>,
+) -> Result<RobustnessReport, ScenarioError> {
+    let u = uncertainty(scenario)?;
+    validate(u)?;
+    let threshold = scenario.build(base)?.options.metrics.saturation_threshold;
+    Ok(report(u, threshold, results))
 }
 
 fn report(u: &UncertaintySpec, threshold: f64, cases: Vec<CaseResult>) -> RobustnessReport {
@@ -423,32 +509,22 @@ fn report(u: &UncertaintySpec, threshold: f64, cases: Vec<CaseResult>) -> Robust
         };
         values.iter().take_while(|v| passes(**v)).last().copied()
     });
-    let tolerated_scale = u.inertia_scale.and_then(|_| {
-        let mut values: Vec<f64> = cases.iter().filter_map(|c| c.case.inertia_scale).collect();
-        values.sort_by(f64::total_cmp);
-        values.dedup();
-        let passes = |v: f64| {
-            cases
-                .iter()
-                .filter(|c| c.case.inertia_scale == Some(v))
-                .all(|c| c.passed)
-        };
-        let start = (0..values.len()).min_by(|&a, &b| {
-            let d = |i: usize| values.get(i).map_or(f64::INFINITY, |v| (v - 1.0).abs());
-            d(a).total_cmp(&d(b))
-        })?;
-        if !passes(*values.get(start)?) {
-            return None;
-        }
-        let (mut lo, mut hi) = (start, start);
-        while lo > 0 && values.get(lo - 1).is_some_and(|v| passes(*v)) {
-            lo -= 1;
-        }
-        while values.get(hi + 1).is_some_and(|v| passes(*v)) {
-            hi += 1;
-        }
-        Some([*values.get(lo)?, *values.get(hi)?])
-    });
+    let tolerated_scale = u
+        .inertia_scale
+        .and_then(|_| tolerated_range(&cases, |c| c.inertia_scale));
+    let tolerated_link_scales = u
+        .link_inertia_scale
+        .keys()
+        .map(|link| {
+            let range = tolerated_range(&cases, |c| {
+                c.link_scales
+                    .iter()
+                    .find(|(l, _)| l == link)
+                    .map(|(_, s)| *s)
+            });
+            (link.clone(), range)
+        })
+        .collect();
     RobustnessReport {
         tolerance: u.tolerance,
         max_bound_share: u.max_bound_share,
@@ -457,7 +533,37 @@ fn report(u: &UncertaintySpec, threshold: f64, cases: Vec<CaseResult>) -> Robust
         worst,
         tolerated_payload,
         tolerated_scale,
+        tolerated_link_scales,
     }
+}
+
+/// The range of the factor `value` around its value nearest 1 over which every case passes
+/// (every case sharing a value must pass), `None` when the case nearest 1 fails.
+fn tolerated_range(cases: &[CaseResult], value: impl Fn(&Case) -> Option<f64>) -> Option<[f64; 2]> {
+    let mut values: Vec<f64> = cases.iter().filter_map(|c| value(&c.case)).collect();
+    values.sort_by(f64::total_cmp);
+    values.dedup();
+    let passes = |v: f64| {
+        cases
+            .iter()
+            .filter(|c| value(&c.case) == Some(v))
+            .all(|c| c.passed)
+    };
+    let start = (0..values.len()).min_by(|&a, &b| {
+        let d = |i: usize| values.get(i).map_or(f64::INFINITY, |v| (v - 1.0).abs());
+        d(a).total_cmp(&d(b))
+    })?;
+    if !passes(*values.get(start)?) {
+        return None;
+    }
+    let (mut lo, mut hi) = (start, start);
+    while lo > 0 && values.get(lo - 1).is_some_and(|v| passes(*v)) {
+        lo -= 1;
+    }
+    while values.get(hi + 1).is_some_and(|v| passes(*v)) {
+        hi += 1;
+    }
+    Some([*values.get(lo)?, *values.get(hi)?])
 }
 
 fn case_label(c: &Case) -> String {
@@ -518,7 +624,55 @@ pub fn summary(r: &RobustnessReport) -> String {
                 .map_or("none".into(), |[a, b]| format!("{a:.3} to {b:.3}"))
         );
     }
+    for (link, range) in &r.tolerated_link_scales {
+        let _ = writeln!(
+            s,
+            "tolerated inertia scale of {link}: {}",
+            range.map_or("none".into(), |[a, b]| format!("{a:.3} to {b:.3}"))
+        );
+    }
+    let _ = write!(s, "{}", assumption_line(r));
     let _ = writeln!(s, "verdict: {}", if r.all_pass() { "PASS" } else { "FAIL" });
+    s
+}
+
+/// The line saying which of the paper's assumptions the set's cases break (empty when none
+/// does): each case whose model differs from its plant breaks Assumption 4, so the
+/// conditions (23)-(26) guarantee nothing there and the runs are the verdict.
+fn assumption_line(r: &RobustnessReport) -> String {
+    let mut numbers: Vec<(u8, &'static str)> = r
+        .cases
+        .iter()
+        .flat_map(|c| c.assumptions.iter().map(|a| (a.number, a.statement)))
+        .collect();
+    numbers.sort_unstable();
+    numbers.dedup();
+    let mut s = String::new();
+    for (number, statement) in numbers {
+        let failing: Vec<&CaseResult> = r
+            .cases
+            .iter()
+            .filter(|c| c.assumptions.iter().any(|a| a.number == number))
+            .collect();
+        let worst = failing
+            .iter()
+            .filter_map(|c| c.inertia_mismatch)
+            .fold(0.0_f64, f64::max);
+        let extent = if number == 4 && worst > 0.0 {
+            format!(
+                " (the model's M differs from the plant's by up to {:.1}%)",
+                100.0 * worst
+            )
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            s,
+            "Assumption {number} ({statement}) does not hold in {} of {} cases{extent}: the conditions (23)-(26) guarantee nothing there, the runs are the verdict",
+            failing.len(),
+            r.cases.len()
+        );
+    }
     s
 }
 
@@ -543,7 +697,7 @@ pub fn table_csv(r: &RobustnessReport) -> String {
     for j in 0..n {
         let _ = write!(s, ",rms_e1_{j}");
     }
-    s.push_str(",bound_share,max_torque_ratio,passed,error\n");
+    s.push_str(",bound_share,max_torque_ratio,passed,error,failing_assumptions\n");
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
     for (k, c) in r.cases.iter().enumerate() {
         let _ = write!(
@@ -559,13 +713,15 @@ pub fn table_csv(r: &RobustnessReport) -> String {
         for j in 0..n {
             let _ = write!(s, ",{}", opt(c.rms_e1_joint.get(j).copied()));
         }
+        let failing: Vec<String> = c.assumptions.iter().map(ToString::to_string).collect();
         let _ = writeln!(
             s,
-            ",{},{},{},\"{}\"",
+            ",{},{},{},\"{}\",\"{}\"",
             c.bound_share,
             c.max_torque_ratio,
             c.passed,
-            c.error.as_deref().unwrap_or("").replace('"', "'")
+            c.error.as_deref().unwrap_or("").replace('"', "'"),
+            failing.join("; ").replace('"', "'")
         );
     }
     s
@@ -636,12 +792,19 @@ pub fn write_plot(r: &RobustnessReport, path: &Path) -> std::io::Result<()> {
 pub struct Design {
     /// The candidates tried, in order, with their reports: a description and the report.
     pub tried: Vec<(String, RobustnessReport)>,
-    /// The scenario with the chosen model (`None`: no candidate passes).
+    /// The scenario with the chosen model and gains (`None`: no candidate passes).
     pub scenario: Option<Scenario>,
     /// The chosen candidate's description.
     pub chosen: Option<String>,
     /// Why no candidate passes, when none does.
     pub impossible: Option<String>,
+    /// The bounds (2), (22) over the whole set ([`set_bounds`]), when they could be estimated.
+    pub set_bounds: Option<Bounds<f64>>,
+    /// The gains designed for [`Design::set_bounds`] and the scenario's torque limits
+    /// (`None`: see [`Design::gains_error`]).
+    pub set_gains: Option<Gains<f64, Dyn>>,
+    /// Why no gains were designed for the set, when none were.
+    pub gains_error: Option<String>,
 }
 
 /// The model candidates: nominal, upper (the heaviest payload and the largest inertia scale
@@ -675,10 +838,113 @@ fn candidates(scenario: &Scenario) -> Vec<(String, Scenario)> {
     out
 }
 
-/// Picks the controller's model so that the whole uncertainty set passes, verified by
-/// [`robustness`]: the first of nominal, upper and scaled (1.5, 2, 3, 4) that passes. When
-/// none does and some case needs more than its torque bound along the desired trajectory,
-/// says so ([`Design::impossible`]).
+/// The bounds (2), (22) over the whole uncertainty set: the smallest `m_lower` and the
+/// largest `zeta_Nd1`, `zeta_Nd2` of [`crate::admissible::scenario_bounds`] over the set's
+/// plants (each case applied to the plant), so that the bounds of `Nd` and `Nd'` cover the
+/// worst case of the set; `safety` as there.
+///
+/// # Errors
+/// As [`robustness`]; [`ScenarioError::Invalid`] with key `uncertainty` when `M(q)` of a
+/// case cannot be sampled.
+pub fn set_bounds(
+    scenario: &Scenario,
+    base: &Path,
+    safety: f64,
+) -> Result<Bounds<f64>, ScenarioError> {
+    let u = uncertainty(scenario)?;
+    let mut out: Option<Bounds<f64>> = None;
+    for (k, case) in cases(u)?.iter().enumerate() {
+        let mut built = scenario.build(base)?;
+        apply_case(u, case, &mut built.plant)?;
+        let b = crate::admissible::scenario_bounds(&built, safety).ok_or_else(|| {
+            invalid(
+                "uncertainty",
+                format!("cannot sample M(q) of case {k} ({})", case_label(case)),
+            )
+        })?;
+        out = Some(match out {
+            None => b,
+            Some(o) => Bounds {
+                m_lower: o.m_lower.min(b.m_lower),
+                zeta_nd1: o.zeta_nd1.max(b.zeta_nd1),
+                zeta_nd2: o.zeta_nd2.max(b.zeta_nd2),
+            },
+        });
+    }
+    out.ok_or_else(|| invalid("uncertainty", "the set has no case"))
+}
+
+/// The gains designed for a set, or why there are none.
+type SetGains = Result<Gains<f64, Dyn>, String>;
+
+/// Gains for the set: the project's designer ([`satrise_core::design_gains`], default
+/// [`DesignSpec`]) for [`set_bounds`] (safety [`crate::admissible::SAFETY`]) and the
+/// scenario's torque limits `gamma1`. `Err` says why there are none (not a saturated RISE
+/// controller of the derived or printed law, or the designer's [`satrise_core::GainError`]).
+fn design_set_gains(
+    scenario: &Scenario,
+    base: &Path,
+) -> Result<(Bounds<f64>, SetGains), ScenarioError> {
+    let bounds = set_bounds(scenario, base, crate::admissible::SAFETY)?;
+    if !designable(scenario) {
+        return Ok((
+            bounds,
+            Err(
+                "the designer designs gains of a satrise controller of the derived or printed law"
+                    .into(),
+            ),
+        ));
+    }
+    let built = scenario.build(base)?;
+    let Some(gamma1) = built
+        .controller
+        .satrise()
+        .map(|c| c.gains().gamma1().clone())
+    else {
+        return Ok((
+            bounds,
+            Err("the controller is not a satrise controller".into()),
+        ));
+    };
+    let gains = design_gains(gamma1, &DesignSpec::new(bounds))
+        .map(|d| d.gains)
+        .map_err(|e| e.to_string());
+    Ok((bounds, gains))
+}
+
+/// Whether the designer designs the scenario's controller: saturated RISE of the derived or
+/// printed law (the authors' 2014 law has other gains).
+fn designable(scenario: &Scenario) -> bool {
+    let c = &scenario.controller;
+    c.kind == ControllerKind::Satrise && c.law != Some(LawSpec::Authors2014)
+}
+
+/// `scenario` with the controller's gains set to `g` (alpha3 one number when every joint has
+/// the same).
+#[allow(clippy::float_cmp)] // exactly equal: one value broadcast
+fn with_gains(scenario: &Scenario, g: &Gains<f64, Dyn>) -> Scenario {
+    let mut s = scenario.clone();
+    let c = &mut s.controller;
+    c.alpha1 = Some(g.alpha1());
+    c.alpha2 = Some(g.alpha2());
+    c.alpha3 = Some(if g.alpha3_min() == g.alpha3_max() {
+        PerJoint::One(g.alpha3_min())
+    } else {
+        PerJoint::Each(g.alpha3().as_slice().to_vec())
+    });
+    c.gamma1 = Some(PerJoint::Each(g.gamma1().as_slice().to_vec()));
+    c.gamma2 = Some(PerJoint::One(g.gamma2()));
+    c.beta = Some(g.beta());
+    s
+}
+
+/// Picks the controller's model and gains so that the whole uncertainty set passes,
+/// verified by [`robustness`]: each model of nominal, upper and scaled (1.5, 2, 3, 4), in
+/// that order, with the scenario's gains; then each again with the gains designed for the
+/// whole set ([`set_bounds`]: the bounds of `Nd`, `Nd'` cover the worst case of the set;
+/// the torque limits gamma1 kept); the first pair that passes. When none does, says why
+/// ([`Design::impossible`]): some case needs more than its torque bound along the desired
+/// trajectory, or the designer finds no gains for the set's bounds within the torque limits.
 ///
 /// # Errors
 /// As [`robustness`].
@@ -689,39 +955,66 @@ pub fn design(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Design, ScenarioError> {
     let list = candidates(scenario);
-    let total = list.len();
+    let (bounds, gains) = design_set_gains(scenario, base)?;
+    let (set_gains, gains_error) = match gains {
+        Ok(g) => (Some(g), None),
+        Err(e) => (None, Some(e)),
+    };
+    // Every model with the scenario's gains first (no new gains when a model suffices),
+    // then every model with the gains designed for the set.
+    let mut pairs: Vec<(String, Scenario)> = Vec::new();
+    if let Some(g) = &set_gains {
+        for (name, candidate) in &list {
+            pairs.push((
+                format!("{name}, gains designed for the set"),
+                with_gains(candidate, g),
+            ));
+        }
+    }
+    pairs.splice(0..0, list);
+    let total = pairs.len();
     let mut tried = Vec::new();
-    for (k, (name, candidate)) in list.into_iter().enumerate() {
+    for (k, (name, candidate)) in pairs.into_iter().enumerate() {
         let mut p = |f: f64| progress((k as f64 + f) / total as f64);
         let r = robustness(&candidate, base, cancel, &mut p)?;
         let pass = r.all_pass();
         tried.push((name.clone(), r));
         if pass {
+            progress(1.0);
             return Ok(Design {
                 tried,
                 scenario: Some(candidate),
                 chosen: Some(name),
                 impossible: None,
+                set_bounds: Some(bounds),
+                set_gains,
+                gains_error,
             });
         }
     }
     let need = required_torque_ratio(scenario, base)?;
-    let impossible = Some(if need > 1.0 {
-        format!(
+    let impossible = Some(match &gains_error {
+        _ if need > 1.0 => format!(
             "impossible with these torque limits: a case of the set needs {:.0}% of gamma1 along the desired trajectory",
             100.0 * need
-        )
-    } else {
-        format!(
-            "no candidate model passes, although the set needs at most {:.0}% of gamma1 along the desired trajectory: try other gains (satrise gains) or a looser tolerance",
+        ),
+        Some(e) if designable(scenario) => format!(
+            "impossible with these torque limits: the designer finds no gains for the set's bounds (m_lower = {:.4}, zeta_Nd1 = {:.3}, zeta_Nd2 = {:.3}): {e}; no candidate model passes with the scenario's gains",
+            bounds.m_lower, bounds.zeta_nd1, bounds.zeta_nd2
+        ),
+        _ => format!(
+            "no candidate model passes, although the set needs at most {:.0}% of gamma1 along the desired trajectory, with the scenario's gains nor with gains designed for the set: try a looser tolerance",
             100.0 * need
-        )
+        ),
     });
     Ok(Design {
         tried,
         scenario: None,
         chosen: None,
         impossible,
+        set_bounds: Some(bounds),
+        set_gains,
+        gains_error,
     })
 }
 

@@ -238,7 +238,7 @@ fn robustness_reports_the_worst_case_and_the_tolerated_range() {
     let header = csv.lines().next().unwrap();
     assert_eq!(
         header,
-        "case,payload_mass,inertia_scale,rms_norm_e1,worst_joint_rms_e1,rms_e1_0,rms_e1_1,rms_e1_2,bound_share,max_torque_ratio,passed,error"
+        "case,payload_mass,inertia_scale,rms_norm_e1,worst_joint_rms_e1,rms_e1_0,rms_e1_1,rms_e1_2,bound_share,max_torque_ratio,passed,error,failing_assumptions"
     );
     assert_eq!(csv.lines().count(), 4);
 }
@@ -368,7 +368,9 @@ fn the_designer_says_when_the_torque_limits_make_it_impossible() {
     .unwrap();
     let d = satrise_sim::robustness::design(&s, here(), None, &mut |_| {}).unwrap();
     assert!(d.scenario.is_none() && d.chosen.is_none());
-    assert_eq!(d.tried.len(), 6);
+    // Six models with the scenario's gains, and six again with gains designed for the set
+    // when the designer finds some.
+    assert_eq!(d.tried.len(), if d.set_gains.is_some() { 12 } else { 6 });
     let why = d.impossible.unwrap();
     assert!(
         why.starts_with("impossible with these torque limits: a case of the set needs"),
