@@ -54,6 +54,7 @@ fn _satrise(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<compare::Comparison>()?;
     m.add_function(wrap_pyfunction!(compare::compare_controllers, m)?)?;
     m.add_function(wrap_pyfunction!(robustness::robustness, m)?)?;
+    m.add_function(wrap_pyfunction!(robustness::robustness_report, m)?)?;
     m.add_function(wrap_pyfunction!(certificate::certificate, m)?)?;
     m.add_function(wrap_pyfunction!(certificate::has_sdp, m)?)?;
     Ok(())

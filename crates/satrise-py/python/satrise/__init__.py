@@ -58,9 +58,9 @@ from satrise._satrise import (
     design_gains,
     has_sdp,
     lyapunov_origin_rate,
-    robustness,
     tune,
 )
+from satrise._robustness import robustness
 from satrise._satrise import simulate as _native_simulate
 from satrise._satrise import sweep as _native_sweep
 

@@ -45,6 +45,7 @@ __all__ = [
     "Comparison",
     "compare",
     "robustness",
+    "robustness_report",
     "certificate",
     "has_sdp",
 ]
@@ -396,7 +397,15 @@ def compare(
     **overrides: Any,
 ) -> Comparison: ...
 def robustness(
-    scenario: _Scenario = None, *, design: bool = False, progress: _Progress = None, **overrides: Any
+    scenario: _Scenario = None,
+    *,
+    design: bool = False,
+    progress: _Progress = None,
+    cases: Optional[Sequence[int]] = None,
+    **overrides: Any,
+) -> dict[str, Any]: ...
+def robustness_report(
+    scenario: _Scenario, cases: Sequence[Mapping[str, Any]], **overrides: Any
 ) -> dict[str, Any]: ...
 def simulate(
     scenario: _Scenario = None, *, progress: _Progress = None, **overrides: Any
