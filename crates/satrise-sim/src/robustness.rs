@@ -2,8 +2,11 @@
 //! (`[uncertainty]`, see [`crate::scenario::UncertaintySpec`]) in satrise's own simulator,
 //! with the controller's model kept as the scenario declares it. Reports every case, the
 //! worst one, the tolerated range (the largest payload, the range of inertia scales, for
-//! which every case passes), a CSV table and an SVG plot; and [`design`], which picks the
-//! controller's model (nominal, upper or scaled) so that the whole set passes.
+//! which every case passes; per link for per-link scales), which of the paper's assumptions
+//! each case breaks (Assumption 4 where the model's `M` differs from the plant's), a CSV
+//! table and an SVG plot; and [`design`], which picks the controller's model (nominal, upper
+//! or scaled) and gains (the scenario's, or designed for the bounds over the whole set) so
+//! that the whole set passes.
 //!
 //! A case passes when the largest per-joint RMS of `e1` (over the metric window) is at most
 //! `uncertainty.tolerance` and the share of time near the torque bound

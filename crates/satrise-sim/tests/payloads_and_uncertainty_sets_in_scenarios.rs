@@ -350,6 +350,10 @@ fn the_cli_design_option_says_when_no_model_passes() {
         "nominal model: 0 of 2 cases pass",
         "upper model (heaviest payload, largest scale): 0 of 2 cases pass",
         "model M scaled by 4: 0 of 2 cases pass",
+        "bounds over the set (safety 1.2): m_lower = ",
+        "gains designed for the set: alpha1 = ",
+        "nominal model, gains designed for the set: 0 of 2 cases pass",
+        "model M scaled by 4, gains designed for the set: 0 of 2 cases pass",
         "no candidate model passes, although the set needs at most",
     ] {
         assert!(out.contains(line), "{line}\n{out}");

@@ -3,7 +3,7 @@
 //! table), a sinusoidal trajectory around the home pose from 0.1 rad off at 1 kHz, and an
 //! uncertainty set of 0 to 2 kg at the hand. The nominal design (the model without the
 //! payload) fails the robustness report; the uncertainty-set design (`robustness::design`)
-//! passes it. Skips with a message when Python, `pin` or `example-robot-data` is missing (set
+//! passes it (and the 2 kg case of the nominal design says Assumption 4 fails). Skips with a message when Python, `pin` or `example-robot-data` is missing (set
 //! `SATRISE_PYTHON`).
 
 #![allow(
@@ -18,7 +18,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::process::Command;
 
-use satrise_sim::robustness::{design, robustness, summary, table_csv};
+use satrise_sim::robustness::{design, summary, table_csv};
 use satrise_sim::scenario::Scenario;
 
 /// The Panda URDF of the installed example-robot-data, or `None` with a message.
@@ -132,29 +132,42 @@ fn nominal_design_fails_and_the_uncertainty_set_design_passes() {
     );
     let scenario = Scenario::from_toml(&text).unwrap();
     let here = std::path::Path::new(".");
-    let nominal = robustness(&scenario, here, None, &mut |_| {}).unwrap();
-    eprintln!(
-        "nominal model:\n{}{}",
-        summary(&nominal),
-        table_csv(&nominal)
-    );
-    assert!(!nominal.all_pass(), "{}", summary(&nominal));
-    // Without payload the nominal design tracks within the tolerance; the 2 kg case fails.
-    assert!(nominal.cases[0].passed, "{}", summary(&nominal));
-    assert_eq!(nominal.cases[nominal.worst].case.payload_mass, Some(2.0));
+    // The designer's first candidate is the nominal design itself (the scenario's model and
+    // gains): its report is the robustness run of the nominal design, as `robustness` gives it.
     let d = design(&scenario, here, None, &mut |_| {}).unwrap();
     for (name, r) in &d.tried {
         eprintln!("{name}:\n{}", summary(r));
     }
+    let (first, nominal) = &d.tried[0];
+    assert_eq!(first, "nominal model");
+    eprintln!("nominal model:\n{}{}", summary(nominal), table_csv(nominal));
+    assert!(!nominal.all_pass(), "{}", summary(nominal));
+    // Without payload the nominal design tracks within the tolerance; the 2 kg case fails.
+    assert!(nominal.cases[0].passed, "{}", summary(nominal));
+    assert_eq!(nominal.cases[nominal.worst].case.payload_mass, Some(2.0));
+    // ... and says why the theorem does not cover it: the model lacks the payload.
+    assert!(nominal.cases[0].assumptions.is_empty());
+    assert_eq!(nominal.cases[2].assumptions[0].number, 4);
     let chosen = d
         .scenario
         .as_ref()
         .unwrap_or_else(|| panic!("{:?}", d.impossible));
     eprintln!("chosen: {:?}", d.chosen);
-    // The chosen scenario, written as `designed.toml` and read back, passes the whole set.
-    let chosen = Scenario::from_toml(&chosen.to_toml().unwrap()).unwrap();
-    let again = robustness(&chosen, here, None, &mut |_| {}).unwrap();
-    assert!(again.all_pass(), "{}", summary(&again));
-    assert_eq!(again.tolerated_payload, Some(2.0));
+    // The chosen candidate's robustness run (the last tried) passes the whole set.
+    let (_, verified) = d.tried.last().unwrap();
+    assert!(verified.all_pass(), "{}", summary(verified));
+    assert_eq!(verified.tolerated_payload, Some(2.0));
+    // The chosen scenario, written as `designed.toml` and read back, is the verified one
+    // (runs are deterministic: it passes the same way).
+    assert_eq!(
+        &Scenario::from_toml(&chosen.to_toml().unwrap()).unwrap(),
+        chosen
+    );
+    // The first report equals a plain robustness run of the nominal design, case for case
+    // on the failing one (one run, not the whole set again).
+    let two_kg =
+        satrise_sim::robustness::robustness_cases(&scenario, here, Some(&[2]), None, &mut |_| {})
+            .unwrap();
+    assert_eq!(two_kg[0], nominal.cases[2]);
     let _ = std::fs::remove_dir_all(&dir);
 }
