@@ -4,9 +4,11 @@
 //! is generic over the dimension: for n = 1..=7 it runs on `Const<N>` vectors (no heap, loops
 //! the compiler unrolls), otherwise on `Dyn`. [`DimPlant`] is what it needs of a plant at
 //! `D`: every [`Plant`] is one at `Dyn`; [`AnyPlant`] and the controller's
-//! [`ScaledModel`] are one at every `Const<N>`, the analytic two-link arm natively, the other
-//! plants (pendulum, n-link arm, URDF robots) through their `Dyn` code with the vectors copied
-//! in and out (a few numbers against their own cost).
+//! [`ScaledModel`] are one at every `Const<N>`, natively: every shipped plant has its terms
+//! on slices (`&[f64]` in, `&mut [f64]` out, matrices column-major), which its [`Plant`]
+//! implementation calls on the `DVector`s' slices and this module on the `Const<N>` vectors'
+//! (`as_slice()`), so both paths run the same arithmetic (bit-identical logs) and the
+//! fixed-size one copies no vector in or out and allocates nothing per call.
 
 use nalgebra::allocator::Allocator;
 use nalgebra::{Const, DMatrix, DVector, DefaultAllocator, Dim, Dyn, OMatrix, OVector};
@@ -50,6 +52,9 @@ where
         out: &mut OVector<f64, D>,
     );
 
+    /// Friction `F(q')` into `out`.
+    fn dim_friction(&self, qdot: &OVector<f64, D>, out: &mut OVector<f64, D>);
+
     /// Inverse dynamics into `out`.
     fn dim_inverse_dynamics(
         &self,
@@ -92,6 +97,9 @@ impl<P: Plant> DimPlant<Dyn> for P {
     fn dim_gravity(&self, ws: &mut P::Workspace, q: &DVector<f64>, out: &mut DVector<f64>) {
         self.gravity(ws, q, out);
     }
+    fn dim_friction(&self, qdot: &DVector<f64>, out: &mut DVector<f64>) {
+        self.friction(qdot, out);
+    }
     fn dim_inverse_dynamics(
         &self,
         ws: &mut P::Workspace,
@@ -114,63 +122,20 @@ impl<P: Plant> DimPlant<Dyn> for P {
     }
 }
 
-/// An [`AnyPlant`]'s workspace at a fixed size: its own, and runtime-sized copies of the
-/// arguments for the plants evaluated through their `Dyn` code.
+/// An [`AnyPlant`]'s workspace at a fixed size: its own (the plants' terms on slices need no
+/// buffers of the loop's size).
 #[derive(Debug)]
 pub struct FixedWorkspace {
     inner: AnyWorkspace,
-    a: DVector<f64>,
-    b: DVector<f64>,
-    c: DVector<f64>,
-    out: DVector<f64>,
-    m: DMatrix<f64>,
-}
-
-impl FixedWorkspace {
-    fn new(plant: &AnyPlant) -> Self {
-        let n = plant.dof();
-        Self {
-            inner: plant.workspace(),
-            a: DVector::zeros(n),
-            b: DVector::zeros(n),
-            c: DVector::zeros(n),
-            out: DVector::zeros(n),
-            m: DMatrix::zeros(n, n),
-        }
-    }
-
-    /// Copies up to three arguments in (the rest of the buffers keep their values).
-    fn load(&mut self, args: [Option<&[f64]>; 3]) {
-        for (buf, arg) in [&mut self.a, &mut self.b, &mut self.c]
-            .into_iter()
-            .zip(args)
-        {
-            if let Some(x) = arg {
-                buf.as_mut_slice().copy_from_slice_checked(x);
-            }
-        }
-    }
-}
-
-/// A length-checked `copy_from_slice` that copies nothing on a mismatch (the simulator
-/// checks every length before a run, so that never happens there).
-trait CopyChecked {
-    fn copy_from_slice_checked(&mut self, src: &[f64]);
-}
-
-impl CopyChecked for [f64] {
-    fn copy_from_slice_checked(&mut self, src: &[f64]) {
-        if self.len() == src.len() {
-            self.copy_from_slice(src);
-        }
-    }
 }
 
 impl<const N: usize> DimPlant<Const<N>> for AnyPlant {
     type DimWorkspace = FixedWorkspace;
 
     fn dim_workspace(&self) -> FixedWorkspace {
-        FixedWorkspace::new(self)
+        FixedWorkspace {
+            inner: self.workspace(),
+        }
     }
 
     fn dim_mass_matrix(
@@ -179,13 +144,15 @@ impl<const N: usize> DimPlant<Const<N>> for AnyPlant {
         q: &OVector<f64, Const<N>>,
         out: &mut OMatrix<f64, Const<N>, Const<N>>,
     ) {
-        if let Self::TwoLink(arm) = self {
-            arm.mass_matrix_into(q.as_slice(), out.as_mut_slice());
-            return;
+        let (q, out) = (q.as_slice(), out.as_mut_slice());
+        match (self, &mut ws.inner) {
+            (Self::TwoLink(p), _) => p.mass_matrix_into(q, out),
+            (Self::Pendulum(p), _) => p.mass_matrix_into(out),
+            (Self::NLink(p), AnyWorkspace::NLink(w)) => p.mass_matrix_into(w, q, out),
+            (Self::Urdf(p), AnyWorkspace::Urdf(w)) => p.mass_matrix_into(w, q, out),
+            // A workspace of another plant: as the `Dyn` dispatch of `AnyPlant`.
+            _ => out.fill(f64::NAN),
         }
-        ws.load([Some(q.as_slice()), None, None]);
-        self.mass_matrix(&mut ws.inner, &ws.a, &mut ws.m);
-        out.as_mut_slice().copy_from_slice_checked(ws.m.as_slice());
     }
 
     fn dim_mass_matrix_dot(
@@ -195,13 +162,14 @@ impl<const N: usize> DimPlant<Const<N>> for AnyPlant {
         qdot: &OVector<f64, Const<N>>,
         out: &mut OMatrix<f64, Const<N>, Const<N>>,
     ) {
-        if let Self::TwoLink(arm) = self {
-            arm.mass_matrix_dot_into(q.as_slice(), qdot.as_slice(), out.as_mut_slice());
-            return;
+        let (q, qdot, out) = (q.as_slice(), qdot.as_slice(), out.as_mut_slice());
+        match (self, &mut ws.inner) {
+            (Self::TwoLink(p), _) => p.mass_matrix_dot_into(q, qdot, out),
+            (Self::Pendulum(_), _) => out.fill(0.0),
+            (Self::NLink(p), AnyWorkspace::NLink(w)) => p.mass_matrix_dot_into(w, q, qdot, out),
+            (Self::Urdf(p), AnyWorkspace::Urdf(w)) => p.mass_matrix_dot_into(w, q, qdot, out),
+            _ => out.fill(f64::NAN),
         }
-        ws.load([Some(q.as_slice()), Some(qdot.as_slice()), None]);
-        self.mass_matrix_dot(&mut ws.inner, &ws.a, &ws.b, &mut ws.m);
-        out.as_mut_slice().copy_from_slice_checked(ws.m.as_slice());
     }
 
     fn dim_gravity(
@@ -210,10 +178,24 @@ impl<const N: usize> DimPlant<Const<N>> for AnyPlant {
         q: &OVector<f64, Const<N>>,
         out: &mut OVector<f64, Const<N>>,
     ) {
-        ws.load([Some(q.as_slice()), None, None]);
-        self.gravity(&mut ws.inner, &ws.a, &mut ws.out);
-        out.as_mut_slice()
-            .copy_from_slice_checked(ws.out.as_slice());
+        let (q, out) = (q.as_slice(), out.as_mut_slice());
+        match (self, &mut ws.inner) {
+            (Self::TwoLink(_), _) => out.fill(0.0),
+            (Self::Pendulum(p), _) => p.gravity_into(q, out),
+            (Self::NLink(p), AnyWorkspace::NLink(w)) => p.gravity_into(w, q, out),
+            (Self::Urdf(p), AnyWorkspace::Urdf(w)) => p.gravity_into(w, q, out),
+            _ => out.fill(f64::NAN),
+        }
+    }
+
+    fn dim_friction(&self, qdot: &OVector<f64, Const<N>>, out: &mut OVector<f64, Const<N>>) {
+        let (qdot, out) = (qdot.as_slice(), out.as_mut_slice());
+        match self {
+            Self::TwoLink(p) => p.friction_into(qdot, out),
+            Self::Pendulum(p) => p.friction_into(qdot, out),
+            Self::NLink(p) => p.friction_into(qdot, out),
+            Self::Urdf(p) => p.friction_into(qdot, out),
+        }
     }
 
     fn dim_inverse_dynamics(
@@ -224,23 +206,15 @@ impl<const N: usize> DimPlant<Const<N>> for AnyPlant {
         qddot: &OVector<f64, Const<N>>,
         out: &mut OVector<f64, Const<N>>,
     ) {
-        if let Self::TwoLink(arm) = self {
-            arm.inverse_dynamics_into(
-                q.as_slice(),
-                qdot.as_slice(),
-                qddot.as_slice(),
-                out.as_mut_slice(),
-            );
-            return;
+        let args = [q.as_slice(), qdot.as_slice(), qddot.as_slice()];
+        let out = out.as_mut_slice();
+        match (self, &mut ws.inner) {
+            (Self::TwoLink(p), _) => p.inverse_dynamics_into(args[0], args[1], args[2], out),
+            (Self::Pendulum(p), _) => p.inverse_dynamics_into(args, out),
+            (Self::NLink(p), AnyWorkspace::NLink(w)) => p.inverse_dynamics_into(w, args, out),
+            (Self::Urdf(p), AnyWorkspace::Urdf(w)) => p.inverse_dynamics_into(w, args, out),
+            _ => out.fill(f64::NAN),
         }
-        ws.load([
-            Some(q.as_slice()),
-            Some(qdot.as_slice()),
-            Some(qddot.as_slice()),
-        ]);
-        self.inverse_dynamics(&mut ws.inner, &ws.a, &ws.b, &ws.c, &mut ws.out);
-        out.as_mut_slice()
-            .copy_from_slice_checked(ws.out.as_slice());
     }
 
     fn dim_forward_dynamics(
@@ -251,42 +225,25 @@ impl<const N: usize> DimPlant<Const<N>> for AnyPlant {
         tau: &OVector<f64, Const<N>>,
         out: &mut OVector<f64, Const<N>>,
     ) -> bool {
-        if let Self::TwoLink(arm) = self {
-            return arm.forward_dynamics_into(
-                q.as_slice(),
-                qdot.as_slice(),
-                tau.as_slice(),
-                out.as_mut_slice(),
-            );
+        let args = [q.as_slice(), qdot.as_slice(), tau.as_slice()];
+        let out = out.as_mut_slice();
+        match (self, &mut ws.inner) {
+            (Self::TwoLink(p), _) => p.forward_dynamics_into(args[0], args[1], args[2], out),
+            (Self::Pendulum(p), _) => p.forward_dynamics_into(args, out),
+            (Self::NLink(p), AnyWorkspace::NLink(w)) => p.forward_dynamics_into(w, args, out),
+            (Self::Urdf(p), AnyWorkspace::Urdf(w)) => p.forward_dynamics_into(w, args, out),
+            _ => false,
         }
-        ws.load([
-            Some(q.as_slice()),
-            Some(qdot.as_slice()),
-            Some(tau.as_slice()),
-        ]);
-        let ok = self.forward_dynamics(&mut ws.inner, &ws.a, &ws.b, &ws.c, &mut ws.out);
-        out.as_mut_slice()
-            .copy_from_slice_checked(ws.out.as_slice());
-        ok
     }
 }
 
-/// [`ScaledModel`]'s workspace at a fixed size: the inner plant's, and runtime-sized
-/// buffers for the friction `F(q')` (which [`Plant::friction`] writes).
+/// [`ScaledModel`]'s workspace at a fixed size: the inner plant's, the friction `F(q')` and
+/// the scaled torque.
 #[derive(Debug)]
 pub struct ScaledWorkspace<W, const N: usize> {
     inner: W,
-    qdot: DVector<f64>,
-    friction: DVector<f64>,
+    friction: OVector<f64, Const<N>>,
     tau: OVector<f64, Const<N>>,
-}
-
-impl<P: Plant> ScaledModel<P> {
-    /// `F(q')` of the inner plant into `ws.friction`.
-    fn friction_into<W, const N: usize>(&self, ws: &mut ScaledWorkspace<W, N>, qdot: &[f64]) {
-        ws.qdot.as_mut_slice().copy_from_slice_checked(qdot);
-        self.inner.friction(&ws.qdot, &mut ws.friction);
-    }
 }
 
 impl<const N: usize, P> DimPlant<Const<N>> for ScaledModel<P>
@@ -296,11 +253,9 @@ where
     type DimWorkspace = ScaledWorkspace<<P as DimPlant<Const<N>>>::DimWorkspace, N>;
 
     fn dim_workspace(&self) -> Self::DimWorkspace {
-        let n = self.inner.dof();
         ScaledWorkspace {
             inner: self.inner.dim_workspace(),
-            qdot: DVector::zeros(n),
-            friction: DVector::zeros(n),
+            friction: OVector::<f64, Const<N>>::zeros(),
             tau: OVector::<f64, Const<N>>::zeros(),
         }
     }
@@ -336,6 +291,10 @@ where
         *out *= self.inertia_scale;
     }
 
+    fn dim_friction(&self, qdot: &OVector<f64, Const<N>>, out: &mut OVector<f64, Const<N>>) {
+        self.inner.dim_friction(qdot, out);
+    }
+
     fn dim_inverse_dynamics(
         &self,
         ws: &mut Self::DimWorkspace,
@@ -347,7 +306,7 @@ where
         // s (M q'' + Vm q' + G) + F = s (ID - F) + F, as in the Dyn implementation.
         self.inner
             .dim_inverse_dynamics(&mut ws.inner, q, qdot, qddot, out);
-        self.friction_into(ws, qdot.as_slice());
+        self.inner.dim_friction(qdot, &mut ws.friction);
         let s = self.inertia_scale;
         for (o, f) in out.iter_mut().zip(ws.friction.iter()) {
             *o = s * (*o - f) + f;
@@ -363,7 +322,7 @@ where
         out: &mut OVector<f64, Const<N>>,
     ) -> bool {
         // The inner plant under (tau - F) / s + F, as in the Dyn implementation.
-        self.friction_into(ws, qdot.as_slice());
+        self.inner.dim_friction(qdot, &mut ws.friction);
         let s = self.inertia_scale;
         for ((o, t), f) in ws.tau.iter_mut().zip(tau.iter()).zip(ws.friction.iter()) {
             *o = (t - f) / s + f;

@@ -24,8 +24,14 @@ use nalgebra::{DMatrix, DVector};
 /// assert!(cholesky_solve_in_place(&mut a, &mut b));
 /// assert!((b[0] - 0.5).abs() < 1e-14 && b[1].abs() < 1e-14);
 /// ```
-#[allow(clippy::indexing_slicing)] // every index is below n, checked against both shapes on entry
 pub fn cholesky_solve_in_place(a: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bool {
+    cholesky_solve_in_place_slice(a, b.as_mut_slice())
+}
+
+/// [`cholesky_solve_in_place`] with `b` a slice (the fixed-size simulation path passes its
+/// `Const<N>` vectors' slices).
+#[allow(clippy::indexing_slicing)] // every index is below n, checked against both shapes on entry
+pub(crate) fn cholesky_solve_in_place_slice(a: &mut DMatrix<f64>, b: &mut [f64]) -> bool {
     let n = a.nrows();
     if a.ncols() != n || b.len() != n {
         return false;

@@ -1,9 +1,9 @@
 //! An n-link planar serial arm in a vertical plane, with gravity, n chosen at run time.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, DVectorView};
 
 use super::friction::{DEFAULT_FRICTION_SHARPNESS, smooth_friction};
-use crate::linalg::cholesky_solve_in_place;
+use crate::linalg::cholesky_solve_in_place_slice;
 use crate::plant::Plant;
 
 /// One link of an [`NLinkArm`], with the friction of the joint that drives it.
@@ -175,7 +175,7 @@ struct Kinematics {
 
 impl Kinematics {
     /// Fills `cos`, `sin` from the absolute angles `theta = S q`.
-    fn update_angles(&mut self, q: &DVector<f64>) {
+    fn update_angles(&mut self, q: &[f64]) {
         let mut theta = 0.0;
         for ((c, s), &qi) in self.cos.iter_mut().zip(self.sin.iter_mut()).zip(q.iter()) {
             theta += qi;
@@ -184,7 +184,7 @@ impl Kinematics {
     }
 
     /// Fills `thetadot` with the absolute link rates `theta' = S q'`.
-    fn update_rates(&mut self, qdot: &DVector<f64>) {
+    fn update_rates(&mut self, qdot: &[f64]) {
         let mut acc = 0.0;
         for (w, &qd) in self.thetadot.iter_mut().zip(qdot.iter()) {
             acc += qd;
@@ -212,7 +212,7 @@ fn check(index: usize, field: &'static str, value: f64, positive: bool) -> Resul
 }
 
 /// `v <- S^T v`: suffix sums, `v_k <- sum_{a >= k} v_a`.
-fn suffix_sum(v: &mut DVector<f64>) {
+fn suffix_sum(v: &mut [f64]) {
     let mut acc = 0.0;
     for x in v.iter_mut().rev() {
         acc += *x;
@@ -220,19 +220,24 @@ fn suffix_sum(v: &mut DVector<f64>) {
     }
 }
 
-/// `A <- S^T A S`: `A_kl <- sum_{a >= k, b >= l} A_ab` (suffix sums down each column, then
-/// across columns).
-fn congruence(a: &mut DMatrix<f64>) {
-    for mut col in a.column_iter_mut() {
+/// `A <- S^T A S` for the column-major `n x n` slice `a`: `A_kl <- sum_{a >= k, b >= l} A_ab`
+/// (suffix sums down each column, then across columns).
+fn congruence(a: &mut [f64], n: usize) {
+    if n == 0 {
+        return;
+    }
+    for col in a.chunks_exact_mut(n) {
         let mut acc = 0.0;
         for x in col.iter_mut().rev() {
             acc += *x;
             *x = acc;
         }
     }
-    for l in (1..a.ncols()).rev() {
-        let (mut left, right) = a.columns_range_pair_mut(l - 1, l);
-        left += &right;
+    for l in (1..n).rev() {
+        let (left, right) = a.split_at_mut(l * n);
+        for (x, &y) in left.iter_mut().skip((l - 1) * n).zip(right.iter().take(n)) {
+            *x += y;
+        }
     }
 }
 
@@ -352,11 +357,11 @@ impl NLinkArm {
     fn fill_pairwise(
         &self,
         kin: &Kinematics,
-        out: &mut DMatrix<f64>,
+        out: &mut [f64],
         f: impl Fn(f64, f64, f64, f64, f64, f64) -> f64,
     ) {
-        for ((((mut col, cc), &cb), &sb), &wb) in out
-            .column_iter_mut()
+        for ((((col, cc), &cb), &sb), &wb) in out
+            .chunks_exact_mut(self.links.len().max(1))
             .zip(self.coeff.column_iter())
             .zip(kin.cos.iter())
             .zip(kin.sin.iter())
@@ -383,18 +388,18 @@ impl NLinkArm {
         qdot: &DVector<f64>,
         out: &mut DMatrix<f64>,
     ) {
-        ws.kin.update_angles(q);
-        ws.kin.update_rates(qdot);
+        ws.kin.update_angles(q.as_slice());
+        ws.kin.update_rates(qdot.as_slice());
         // V_ab = C_ab sin(theta_a - theta_b) theta'_b.
-        self.fill_pairwise(&ws.kin, out, |ca, sa, cb, sb, _wa, wb| {
+        self.fill_pairwise(&ws.kin, out.as_mut_slice(), |ca, sa, cb, sb, _wa, wb| {
             (sa * cb - ca * sb) * wb
         });
-        congruence(out);
+        congruence(out.as_mut_slice(), self.links.len());
     }
 
     /// Potential energy `U(q) = g sum_a w_a (1 - cos theta_a)` in J (zero hanging down).
     pub fn potential_energy(&self, ws: &mut NLinkWorkspace, q: &DVector<f64>) -> f64 {
-        ws.kin.update_angles(q);
+        ws.kin.update_angles(q.as_slice());
         self.gravity
             * self
                 .weights
@@ -411,8 +416,8 @@ impl NLinkArm {
         q: &DVector<f64>,
         qdot: &DVector<f64>,
     ) -> f64 {
-        ws.kin.update_angles(q);
-        ws.kin.update_rates(qdot);
+        ws.kin.update_angles(q.as_slice());
+        ws.kin.update_rates(qdot.as_slice());
         // 1/2 theta'^T H theta', H_ab = C_ab cos(theta_a - theta_b).
         let mut t = 0.0;
         for (((cc, &cb), &sb), &wb) in self
@@ -435,7 +440,7 @@ impl NLinkArm {
     }
 
     /// `out = Vm(q, q') q' + G(q)` for gravitational acceleration `gravity`, from up-to-date kinematics `kin`.
-    fn coriolis_gravity(&self, kin: &Kinematics, gravity: f64, out: &mut DVector<f64>) {
+    fn coriolis_gravity(&self, kin: &Kinematics, gravity: f64, out: &mut [f64]) {
         // c_a = sum_b C_ab sin(theta_a - theta_b) theta'_b^2, plus gt_a = g w_a sin theta_a.
         for ((((o, row), &ca), &sa), &w) in out
             .iter_mut()
@@ -459,17 +464,101 @@ impl NLinkArm {
     }
 
     /// `out = M = S^T H S`, `H_ab = C_ab cos(theta_a - theta_b)`, from up-to-date angles.
-    fn fill_mass_matrix(&self, kin: &Kinematics, out: &mut DMatrix<f64>) {
+    fn fill_mass_matrix(&self, kin: &Kinematics, out: &mut [f64]) {
         self.fill_pairwise(kin, out, |ca, sa, cb, sb, _, _| ca * cb + sa * sb);
-        congruence(out);
+        congruence(out, self.links.len());
     }
 
     /// `out += F(q')`.
-    fn add_friction(&self, qdot: &DVector<f64>, out: &mut DVector<f64>) {
+    fn add_friction(&self, qdot: &[f64], out: &mut [f64]) {
         let k = self.friction_sharpness;
         for ((o, &qd), l) in out.iter_mut().zip(qdot.iter()).zip(self.links.iter()) {
             *o += smooth_friction(l.viscous, l.coulomb, k, qd);
         }
+    }
+}
+
+// The plant's terms on slices of `dof()` entries (matrices column-major), for the `Plant` impl
+// below and the fixed-size simulation path (`crate::dim_plant`), which passes its `Const<N>`
+// vectors' slices: nothing is copied in or out. Lengths are the caller's contract.
+impl NLinkArm {
+    /// `M(q)` into `out` (n x n).
+    pub(crate) fn mass_matrix_into(&self, ws: &mut NLinkWorkspace, q: &[f64], out: &mut [f64]) {
+        ws.kin.update_angles(q);
+        self.fill_mass_matrix(&ws.kin, out);
+    }
+
+    /// `Mdot(q, q')` into `out` (n x n).
+    pub(crate) fn mass_matrix_dot_into(
+        &self,
+        ws: &mut NLinkWorkspace,
+        q: &[f64],
+        qdot: &[f64],
+        out: &mut [f64],
+    ) {
+        ws.kin.update_angles(q);
+        ws.kin.update_rates(qdot);
+        // Hdot_ab = -C_ab sin(theta_a - theta_b) (theta'_a - theta'_b).
+        self.fill_pairwise(&ws.kin, out, |ca, sa, cb, sb, wa, wb| {
+            -(sa * cb - ca * sb) * (wa - wb)
+        });
+        congruence(out, self.links.len());
+    }
+
+    /// `G(q)` into `out`.
+    pub(crate) fn gravity_into(&self, ws: &mut NLinkWorkspace, q: &[f64], out: &mut [f64]) {
+        ws.kin.update_angles(q);
+        for ((o, &w), &s) in out
+            .iter_mut()
+            .zip(self.weights.iter())
+            .zip(ws.kin.sin.iter())
+        {
+            *o = self.gravity * w * s;
+        }
+        suffix_sum(out);
+    }
+
+    /// `F(q')` into `out`.
+    pub(crate) fn friction_into(&self, qdot: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        self.add_friction(qdot, out);
+    }
+
+    /// `M q'' + Vm q' + G + F` into `out`.
+    pub(crate) fn inverse_dynamics_into(
+        &self,
+        ws: &mut NLinkWorkspace,
+        [q, qdot, qddot]: [&[f64]; 3],
+        out: &mut [f64],
+    ) {
+        ws.kin.update_angles(q);
+        self.fill_mass_matrix(&ws.kin, ws.m.as_mut_slice());
+        ws.m.mul_to(&DVectorView::from_slice(qddot, qddot.len()), &mut ws.tmp);
+        ws.kin.update_rates(qdot);
+        self.coriolis_gravity(&ws.kin, self.gravity, out);
+        self.add_friction(qdot, out);
+        for (o, &t) in out.iter_mut().zip(ws.tmp.iter()) {
+            *o += t;
+        }
+    }
+
+    /// `q''` under `tau` into `out`; `false` when `M(q)` could not be factorised.
+    pub(crate) fn forward_dynamics_into(
+        &self,
+        ws: &mut NLinkWorkspace,
+        [q, qdot, tau]: [&[f64]; 3],
+        out: &mut [f64],
+    ) -> bool {
+        ws.kin.update_angles(q);
+        self.fill_mass_matrix(&ws.kin, ws.m.as_mut_slice());
+        ws.kin.update_rates(qdot);
+        self.coriolis_gravity(&ws.kin, self.gravity, out);
+        self.add_friction(qdot, out);
+        // out = tau - (Vm q' + G + F), then solve M q'' = out in place.
+        for (o, &t) in out.iter_mut().zip(tau.iter()) {
+            *o = -*o + t;
+        }
+        cholesky_solve_in_place_slice(&mut ws.m, out)
     }
 }
 
@@ -494,8 +583,7 @@ impl Plant for NLinkArm {
     }
 
     fn mass_matrix(&self, ws: &mut NLinkWorkspace, q: &DVector<f64>, out: &mut DMatrix<f64>) {
-        ws.kin.update_angles(q);
-        self.fill_mass_matrix(&ws.kin, out);
+        self.mass_matrix_into(ws, q.as_slice(), out.as_mut_slice());
     }
 
     fn mass_matrix_dot(
@@ -505,13 +593,7 @@ impl Plant for NLinkArm {
         qdot: &DVector<f64>,
         out: &mut DMatrix<f64>,
     ) {
-        ws.kin.update_angles(q);
-        ws.kin.update_rates(qdot);
-        // Hdot_ab = -C_ab sin(theta_a - theta_b) (theta'_a - theta'_b).
-        self.fill_pairwise(&ws.kin, out, |ca, sa, cb, sb, wa, wb| {
-            -(sa * cb - ca * sb) * (wa - wb)
-        });
-        congruence(out);
+        self.mass_matrix_dot_into(ws, q.as_slice(), qdot.as_slice(), out.as_mut_slice());
     }
 
     fn coriolis_product(
@@ -521,26 +603,17 @@ impl Plant for NLinkArm {
         qdot: &DVector<f64>,
         out: &mut DVector<f64>,
     ) {
-        ws.kin.update_angles(q);
-        ws.kin.update_rates(qdot);
-        self.coriolis_gravity(&ws.kin, 0.0, out);
+        ws.kin.update_angles(q.as_slice());
+        ws.kin.update_rates(qdot.as_slice());
+        self.coriolis_gravity(&ws.kin, 0.0, out.as_mut_slice());
     }
 
     fn gravity(&self, ws: &mut NLinkWorkspace, q: &DVector<f64>, out: &mut DVector<f64>) {
-        ws.kin.update_angles(q);
-        for ((o, &w), &s) in out
-            .iter_mut()
-            .zip(self.weights.iter())
-            .zip(ws.kin.sin.iter())
-        {
-            *o = self.gravity * w * s;
-        }
-        suffix_sum(out);
+        self.gravity_into(ws, q.as_slice(), out.as_mut_slice());
     }
 
     fn friction(&self, qdot: &DVector<f64>, out: &mut DVector<f64>) {
-        out.fill(0.0);
-        self.add_friction(qdot, out);
+        self.friction_into(qdot.as_slice(), out.as_mut_slice());
     }
 
     fn inverse_dynamics(
@@ -551,13 +624,11 @@ impl Plant for NLinkArm {
         qddot: &DVector<f64>,
         out: &mut DVector<f64>,
     ) {
-        ws.kin.update_angles(q);
-        self.fill_mass_matrix(&ws.kin, &mut ws.m);
-        ws.m.mul_to(qddot, &mut ws.tmp);
-        ws.kin.update_rates(qdot);
-        self.coriolis_gravity(&ws.kin, self.gravity, out);
-        self.add_friction(qdot, out);
-        *out += &ws.tmp;
+        self.inverse_dynamics_into(
+            ws,
+            [q.as_slice(), qdot.as_slice(), qddot.as_slice()],
+            out.as_mut_slice(),
+        );
     }
 
     fn forward_dynamics(
@@ -568,15 +639,11 @@ impl Plant for NLinkArm {
         tau: &DVector<f64>,
         out: &mut DVector<f64>,
     ) -> bool {
-        ws.kin.update_angles(q);
-        self.fill_mass_matrix(&ws.kin, &mut ws.m);
-        ws.kin.update_rates(qdot);
-        self.coriolis_gravity(&ws.kin, self.gravity, out);
-        self.add_friction(qdot, out);
-        // out = tau - (Vm q' + G + F), then solve M q'' = out in place.
-        out.neg_mut();
-        *out += tau;
-        cholesky_solve_in_place(&mut ws.m, out)
+        self.forward_dynamics_into(
+            ws,
+            [q.as_slice(), qdot.as_slice(), tau.as_slice()],
+            out.as_mut_slice(),
+        )
     }
 
     /// `T + U` with `U` zero hanging straight down.

@@ -65,6 +65,12 @@ fn scalar(v: &DVector<f64>) -> f64 {
     v[0]
 }
 
+/// The first entry of a slice (NaN for an empty one, which the simulator never passes).
+#[inline]
+fn first(v: &[f64]) -> f64 {
+    v.first().copied().unwrap_or(f64::NAN)
+}
+
 impl Pendulum {
     /// A frictionless uniform rod of `length` (m) and `mass` (kg) pivoted at one end:
     /// `lc = length / 2`, `J = mass length^2 / 3`, `g = 9.81` (argument order as
@@ -102,6 +108,50 @@ impl Pendulum {
     fn friction_torque(&self, qdot: f64) -> f64 {
         smooth_friction(self.viscous, self.coulomb, self.friction_sharpness, qdot)
     }
+
+    // The plant's terms on slices (length 1), for the `Plant` impl below and the fixed-size
+    // simulation path (`crate::dim_plant`), which passes its `Const<1>` vectors' slices.
+
+    /// `M = J` into `out`.
+    pub(crate) fn mass_matrix_into(&self, out: &mut [f64]) {
+        out.fill(self.inertia);
+    }
+
+    /// `G(q)` into `out`.
+    pub(crate) fn gravity_into(&self, q: &[f64], out: &mut [f64]) {
+        out.fill(self.gravity_torque(first(q)));
+    }
+
+    /// `F(q')` into `out`.
+    pub(crate) fn friction_into(&self, qdot: &[f64], out: &mut [f64]) {
+        out.fill(self.friction_torque(first(qdot)));
+    }
+
+    /// `J q'' + G(q) + F(q')` into `out`.
+    pub(crate) fn inverse_dynamics_into(&self, [q, qdot, qddot]: [&[f64]; 3], out: &mut [f64]) {
+        out.fill(
+            self.inertia * first(qddot)
+                + self.gravity_torque(first(q))
+                + self.friction_torque(first(qdot)),
+        );
+    }
+
+    /// `q''` under `tau` into `out`; `false` when `J` is not positive and finite or `q''`
+    /// not finite.
+    pub(crate) fn forward_dynamics_into(
+        &self,
+        [q, qdot, tau]: [&[f64]; 3],
+        out: &mut [f64],
+    ) -> bool {
+        // `!(J > 0)` also rejects NaN.
+        if !(self.inertia > 0.0 && self.inertia.is_finite()) {
+            return false;
+        }
+        let a = (first(tau) - self.gravity_torque(first(q)) - self.friction_torque(first(qdot)))
+            / self.inertia;
+        out.fill(a);
+        a.is_finite()
+    }
 }
 
 impl Plant for Pendulum {
@@ -115,7 +165,7 @@ impl Plant for Pendulum {
     fn workspace(&self) -> Self::Workspace {}
 
     fn mass_matrix(&self, (): &mut (), _q: &DVector<f64>, out: &mut DMatrix<f64>) {
-        out.fill(self.inertia);
+        self.mass_matrix_into(out.as_mut_slice());
     }
 
     fn mass_matrix_dot(
@@ -139,11 +189,11 @@ impl Plant for Pendulum {
     }
 
     fn gravity(&self, (): &mut (), q: &DVector<f64>, out: &mut DVector<f64>) {
-        out.fill(self.gravity_torque(scalar(q)));
+        self.gravity_into(q.as_slice(), out.as_mut_slice());
     }
 
     fn friction(&self, qdot: &DVector<f64>, out: &mut DVector<f64>) {
-        out.fill(self.friction_torque(scalar(qdot)));
+        self.friction_into(qdot.as_slice(), out.as_mut_slice());
     }
 
     fn inverse_dynamics(
@@ -154,10 +204,9 @@ impl Plant for Pendulum {
         qddot: &DVector<f64>,
         out: &mut DVector<f64>,
     ) {
-        out.fill(
-            self.inertia * scalar(qddot)
-                + self.gravity_torque(scalar(q))
-                + self.friction_torque(scalar(qdot)),
+        self.inverse_dynamics_into(
+            [q.as_slice(), qdot.as_slice(), qddot.as_slice()],
+            out.as_mut_slice(),
         );
     }
 
@@ -169,14 +218,10 @@ impl Plant for Pendulum {
         tau: &DVector<f64>,
         out: &mut DVector<f64>,
     ) -> bool {
-        // `!(J > 0)` also rejects NaN.
-        if !(self.inertia > 0.0 && self.inertia.is_finite()) {
-            return false;
-        }
-        let a = (scalar(tau) - self.gravity_torque(scalar(q)) - self.friction_torque(scalar(qdot)))
-            / self.inertia;
-        out.fill(a);
-        a.is_finite()
+        self.forward_dynamics_into(
+            [q.as_slice(), qdot.as_slice(), tau.as_slice()],
+            out.as_mut_slice(),
+        )
     }
 
     /// `1/2 J q'^2 + m g lc (1 - cos q)`: zero at rest hanging down.

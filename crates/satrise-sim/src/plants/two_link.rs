@@ -171,6 +171,18 @@ impl TwoLinkArm {
 /// The plant terms on slices (length 2; matrices column-major, length 4): the code the
 /// [`Plant`] implementation and the simulator's fixed-size path share.
 impl TwoLinkArm {
+    /// Friction `F(q')` into `out`.
+    pub fn friction_into(&self, qdot: &[f64], out: &mut [f64]) {
+        let k = self.friction_sharpness;
+        for ((o, &qd), (&fd, &fs)) in out
+            .iter_mut()
+            .zip(qdot.iter())
+            .zip(self.fd.iter().zip(self.fs.iter()))
+        {
+            *o = smooth_friction(fd, fs, k, qd);
+        }
+    }
+
     /// `M(q)` into `out`.
     pub fn mass_matrix_into(&self, q: &[f64], out: &mut [f64]) {
         put22(out, &self.mass_matrix2(pair_s(q).1));
@@ -264,14 +276,7 @@ impl Plant for TwoLinkArm {
     }
 
     fn friction(&self, qdot: &DVector<f64>, out: &mut DVector<f64>) {
-        let k = self.friction_sharpness;
-        for ((o, &qd), (&fd, &fs)) in out
-            .iter_mut()
-            .zip(qdot.iter())
-            .zip(self.fd.iter().zip(self.fs.iter()))
-        {
-            *o = smooth_friction(fd, fs, k, qd);
-        }
+        self.friction_into(qdot.as_slice(), out.as_mut_slice());
     }
 
     fn inverse_dynamics(

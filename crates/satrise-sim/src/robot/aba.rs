@@ -16,7 +16,7 @@ use super::data::Data;
 use super::dimension_check::check;
 use super::error::RobotError;
 use super::forward_kinematics::{gravity_acceleration, placement_pass};
-use super::friction::friction_unchecked;
+use super::friction::friction_slices;
 use super::model::Model;
 use super::spatial::Motion;
 
@@ -29,10 +29,6 @@ use super::spatial::Motion;
 ///
 /// # Panics
 /// If a vector or `data` does not have `model.dof()` entries.
-#[allow(
-    clippy::indexing_slicing,
-    reason = "hot loop; every buffer has model.dof() entries (validated by the checked entry point)"
-)]
 pub fn aba_unchecked(
     model: &Model,
     data: &mut Data,
@@ -41,10 +37,35 @@ pub fn aba_unchecked(
     tau: &DVector<f64>,
     with_friction: bool,
 ) -> bool {
+    let mut qddot = core::mem::replace(&mut data.qddot, DVector::zeros(0));
+    let ok = aba_slices(
+        model,
+        data,
+        [q.as_slice(), qdot.as_slice(), tau.as_slice()],
+        with_friction,
+        qddot.as_mut_slice(),
+    );
+    data.qddot = qddot;
+    ok
+}
+
+/// [`aba_unchecked`] on the slices `[q, qdot, tau]`, into `out` (not [`Data::qddot`]).
+#[allow(
+    clippy::indexing_slicing,
+    clippy::needless_range_loop,
+    reason = "hot loop over bodies; every buffer has model.dof() entries (validated by the checked entry point)"
+)]
+pub(crate) fn aba_slices(
+    model: &Model,
+    data: &mut Data,
+    [q, qdot, tau]: [&[f64]; 3],
+    with_friction: bool,
+    out: &mut [f64],
+) -> bool {
     let n = model.dof();
     placement_pass(model, data, q);
     if with_friction {
-        friction_unchecked(model, qdot, &mut data.friction);
+        friction_slices(model, qdot, data.friction.as_mut_slice());
     } else {
         data.friction.fill(0.0);
     }
@@ -84,7 +105,7 @@ pub fn aba_unchecked(
         let a = ap + (data.sdot[i] * qdot[i]).to_vector();
         let qdd = (data.aba_bias_u[i] - data.aba_u[i].dot(&a)) / data.aba_d[i];
         finite &= qdd.is_finite();
-        data.qddot[i] = qdd;
+        out[i] = qdd;
         data.aba_a[i] = a + data.s[i].to_vector() * qdd;
     }
     finite

@@ -7,7 +7,7 @@
 //! `C + C^T = Mdot` exactly, so `Mdot - 2C` is skew-symmetric, and `B_i v_i = v_i x* I_i v_i`
 //! makes `C q'` the RNEA velocity product.
 
-use nalgebra::{DVector, Vector6};
+use nalgebra::{DMatrix, DVector, Vector6};
 
 use super::crba::crba_backward_step;
 use super::data::{Data, ensure_square};
@@ -22,16 +22,21 @@ use super::spatial::Motion;
 ///
 /// # Panics
 /// If a vector or `data` does not have `model.dof()` entries.
-#[allow(
-    clippy::indexing_slicing,
-    reason = "hot loop; every buffer has model.dof() entries (validated by the checked entry point)"
-)]
 pub fn coriolis_matrix_unchecked(
     model: &Model,
     data: &mut Data,
     q: &DVector<f64>,
     qdot: &DVector<f64>,
 ) {
+    coriolis_matrix_slices(model, data, q.as_slice(), qdot.as_slice());
+}
+
+/// [`coriolis_matrix_unchecked`] on slices.
+#[allow(
+    clippy::indexing_slicing,
+    reason = "hot loop; every buffer has model.dof() entries (validated by the checked entry point)"
+)]
+fn coriolis_matrix_slices(model: &Model, data: &mut Data, q: &[f64], qdot: &[f64]) {
     let n = model.dof();
     ensure_square(&mut data.mass, n);
     ensure_square(&mut data.coriolis, n);
@@ -42,7 +47,13 @@ pub fn coriolis_matrix_unchecked(
         data.composite_b[i] = data.body_inertia[i].coriolis_split(&data.v[i]);
     }
     for i in (0..n).rev() {
-        crba_backward_step(model, data, i);
+        crba_backward_step(
+            &model.parents,
+            &data.composite[i],
+            &data.s,
+            i,
+            data.mass.as_mut_slice(),
+        );
         let ic = data.composite[i];
         let bc = data.composite_b[i];
         let s = data.s[i].to_vector();
@@ -87,22 +98,42 @@ pub fn coriolis_matrix(
 ///
 /// # Panics
 /// If a vector or `data` does not have `model.dof()` entries.
-#[allow(
-    clippy::indexing_slicing,
-    reason = "i, j < model.dof(); matrices are dof x dof"
-)]
 pub fn mass_matrix_dot_unchecked(
     model: &Model,
     data: &mut Data,
     q: &DVector<f64>,
     qdot: &DVector<f64>,
 ) {
-    coriolis_matrix_unchecked(model, data, q, qdot);
+    ensure_square(&mut data.mass_dot, model.dof());
+    let mut mass_dot = core::mem::replace(&mut data.mass_dot, DMatrix::zeros(0, 0));
+    mass_matrix_dot_slices(
+        model,
+        data,
+        q.as_slice(),
+        qdot.as_slice(),
+        mass_dot.as_mut_slice(),
+    );
+    data.mass_dot = mass_dot;
+}
+
+/// [`mass_matrix_dot_unchecked`] on slices, into the column-major `n x n` slice `out` (not
+/// [`Data::mass_matrix_dot`]; every entry is written).
+#[allow(
+    clippy::indexing_slicing,
+    reason = "i, j < model.dof(); matrices are dof x dof"
+)]
+pub(crate) fn mass_matrix_dot_slices(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qdot: &[f64],
+    out: &mut [f64],
+) {
+    coriolis_matrix_slices(model, data, q, qdot);
     let n = model.dof();
-    ensure_square(&mut data.mass_dot, n);
     for j in 0..n {
         for i in 0..n {
-            data.mass_dot[(i, j)] = data.coriolis[(i, j)] + data.coriolis[(j, i)];
+            out[i + j * n] = data.coriolis[(i, j)] + data.coriolis[(j, i)];
         }
     }
 }

@@ -16,16 +16,21 @@ use super::spatial::Motion;
 ///
 /// # Panics
 /// If a vector or `data` does not have `model.dof()` entries.
-#[allow(
-    clippy::indexing_slicing,
-    reason = "hot loop; every buffer has model.dof() entries (validated by the checked entry point)"
-)]
 pub fn dynamics_terms_unchecked(
     model: &Model,
     data: &mut Data,
     q: &DVector<f64>,
     qdot: &DVector<f64>,
 ) {
+    dynamics_terms_slices(model, data, q.as_slice(), qdot.as_slice());
+}
+
+/// [`dynamics_terms_unchecked`] on slices.
+#[allow(
+    clippy::indexing_slicing,
+    reason = "hot loop; every buffer has model.dof() entries (validated by the checked entry point)"
+)]
+pub(crate) fn dynamics_terms_slices(model: &Model, data: &mut Data, q: &[f64], qdot: &[f64]) {
     let n = model.dof();
     ensure_square(&mut data.mass, n);
     placement_pass(model, data, q);
@@ -36,7 +41,13 @@ pub fn dynamics_terms_unchecked(
         let s = data.s[i];
         data.coriolis_product[i] = s.dot(&data.f[i]);
         data.gravity[i] = s.dot(&data.composite[i].apply(&a0));
-        crba_backward_step(model, data, i);
+        crba_backward_step(
+            &model.parents,
+            &data.composite[i],
+            &data.s,
+            i,
+            data.mass.as_mut_slice(),
+        );
         if let Some(p) = model.parents[i] {
             let (c, f) = (data.composite[i], data.f[i]);
             data.composite[p] += c;

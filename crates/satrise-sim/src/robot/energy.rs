@@ -24,8 +24,8 @@ pub fn energy_unchecked(
     q: &DVector<f64>,
     qdot: &DVector<f64>,
 ) -> f64 {
-    placement_pass(model, data, q);
-    motion_pass(model, data, qdot, None, &Motion::zero());
+    placement_pass(model, data, q.as_slice());
+    motion_pass(model, data, qdot.as_slice(), None, &Motion::zero());
     let mut e = 0.0;
     for i in 0..model.dof() {
         let inertia = &data.body_inertia[i];

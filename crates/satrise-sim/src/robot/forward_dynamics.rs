@@ -4,9 +4,9 @@ use nalgebra::{DMatrix, DVector};
 
 use super::data::{Data, ensure_square};
 use super::dimension_check::check;
-use super::dynamics_terms::dynamics_terms_unchecked;
+use super::dynamics_terms::dynamics_terms_slices;
 use super::error::RobotError;
-use super::friction::friction_unchecked;
+use super::friction::friction_slices;
 use super::model::Model;
 
 /// In-place Cholesky `A = L L^T` of the lower triangle of `l` (copied from `a`). Returns
@@ -40,7 +40,7 @@ fn cholesky_into(a: &DMatrix<f64>, l: &mut DMatrix<f64>) -> bool {
 
 /// Solves `L L^T x = b` in place (`x` holds `b` on entry).
 #[allow(clippy::indexing_slicing, reason = "sizes checked by the caller")]
-fn cholesky_solve(l: &DMatrix<f64>, x: &mut DVector<f64>) {
+fn cholesky_solve(l: &DMatrix<f64>, x: &mut [f64]) {
     let n = l.nrows();
     for i in 0..n {
         let mut s = x[i];
@@ -72,14 +72,34 @@ pub fn forward_dynamics_unchecked(
     tau: &DVector<f64>,
     with_friction: bool,
 ) -> bool {
-    dynamics_terms_unchecked(model, data, q, qdot);
+    let mut qddot = core::mem::replace(&mut data.qddot, DVector::zeros(0));
+    let ok = forward_dynamics_slices(
+        model,
+        data,
+        [q.as_slice(), qdot.as_slice(), tau.as_slice()],
+        with_friction,
+        qddot.as_mut_slice(),
+    );
+    data.qddot = qddot;
+    ok
+}
+
+/// [`forward_dynamics_unchecked`] on the slices `[q, qdot, tau]`, into `out` (not
+/// [`Data::qddot`]).
+pub(crate) fn forward_dynamics_slices(
+    model: &Model,
+    data: &mut Data,
+    [q, qdot, tau]: [&[f64]; 3],
+    with_friction: bool,
+    out: &mut [f64],
+) -> bool {
+    dynamics_terms_slices(model, data, q, qdot);
     if with_friction {
-        friction_unchecked(model, qdot, &mut data.friction);
+        friction_slices(model, qdot, data.friction.as_mut_slice());
     } else {
         data.friction.fill(0.0);
     }
-    for ((((x, t), c), g), f) in data
-        .qddot
+    for ((((x, t), c), g), f) in out
         .iter_mut()
         .zip(tau.iter())
         .zip(data.coriolis_product.iter())
@@ -92,7 +112,7 @@ pub fn forward_dynamics_unchecked(
     if !cholesky_into(&data.mass, &mut data.cholesky) {
         return false;
     }
-    cholesky_solve(&data.cholesky, &mut data.qddot);
+    cholesky_solve(&data.cholesky, out);
     true
 }
 

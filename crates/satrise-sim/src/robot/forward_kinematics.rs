@@ -9,13 +9,14 @@ use super::error::RobotError;
 use super::model::{JointKind, Model};
 use super::spatial::{Motion, SpatialInertia};
 
-/// Placement pass: `oMi`, world `S_i` and world body inertias for configuration `q`.
+/// Placement pass (slices of `model.dof()` entries): `oMi`, world `S_i` and world body inertias for configuration `q`.
 #[allow(
     clippy::indexing_slicing,
-    reason = "hot loop; every buffer has model.dof() entries (validated by the checked entry points)"
+    clippy::needless_range_loop,
+    reason = "hot loop over bodies; every buffer has model.dof() entries (validated by the checked entry points)"
 )]
 #[inline]
-pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &DVector<f64>) {
+pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 0..model.dof() {
         let kind = &model.kinds[i];
         let local = model.placements[i].compose(&kind.transform(q[i]));
@@ -38,14 +39,15 @@ pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &DVector<f64>) {
 /// `f_i = I_i a_i + v_i x* I_i v_i`.
 #[allow(
     clippy::indexing_slicing,
-    reason = "hot loop; every buffer has model.dof() entries (validated by the checked entry points)"
+    clippy::needless_range_loop,
+    reason = "hot loop over bodies; every buffer has model.dof() entries (validated by the checked entry points)"
 )]
 #[inline]
 pub(crate) fn motion_pass(
     model: &Model,
     data: &mut Data,
-    qdot: &DVector<f64>,
-    qddot: Option<&DVector<f64>>,
+    qdot: &[f64],
+    qddot: Option<&[f64]>,
     a0: &Motion,
 ) {
     for i in 0..model.dof() {
@@ -80,7 +82,7 @@ pub(crate) fn gravity_acceleration(model: &Model) -> Motion {
 /// # Panics
 /// If `q` or `data` do not have `model.dof()` entries.
 pub fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &DVector<f64>) {
-    placement_pass(model, data, q);
+    placement_pass(model, data, q.as_slice());
 }
 
 /// Computes the world placement `oMi` of every body frame into `data` (see

@@ -11,6 +11,13 @@ use super::model::Model;
 /// # Panics
 /// Never; entries beyond the shortest of the inputs are left untouched.
 pub fn friction_unchecked(model: &Model, qdot: &DVector<f64>, out: &mut DVector<f64>) {
+    friction_slices(model, qdot.as_slice(), out.as_mut_slice());
+}
+
+/// [`friction_unchecked`] on slices (the fixed-size simulation path passes its vectors'
+/// slices; entries beyond the shortest input are left untouched).
+#[inline]
+pub(crate) fn friction_slices(model: &Model, qdot: &[f64], out: &mut [f64]) {
     let k = model.friction_sharpness;
     for (((o, v), d), c) in out
         .iter_mut()
@@ -19,6 +26,20 @@ pub fn friction_unchecked(model: &Model, qdot: &DVector<f64>, out: &mut DVector<
         .zip(&model.coulomb)
     {
         *o = d * v + c * (k * v).tanh();
+    }
+}
+
+/// `out += F(q')` (the same terms as [`friction_slices`]; `o + F` equals `F + o` exactly).
+#[inline]
+pub(crate) fn friction_add(model: &Model, qdot: &[f64], out: &mut [f64]) {
+    let k = model.friction_sharpness;
+    for (((o, v), d), c) in out
+        .iter_mut()
+        .zip(qdot.iter())
+        .zip(&model.damping)
+        .zip(&model.coulomb)
+    {
+        *o += d * v + c * (k * v).tanh();
     }
 }
 

@@ -7,35 +7,43 @@ use super::dimension_check::check;
 use super::error::RobotError;
 use super::forward_kinematics::{gravity_acceleration, motion_pass, placement_pass};
 use super::model::Model;
-use super::spatial::Motion;
+use super::spatial::{Force, Motion};
 
-/// Backward pass: `out_i = S_i . F_i` with `F_i` the subtree sum of `data.f`.
+/// Backward pass: `out_i = S_i . F_i` with `F_i` the subtree sum of `f` (accumulated in
+/// place). Takes the fields it needs rather than `Data`, so that `out` can be a field of the
+/// same `Data` or the caller's own buffer.
 #[allow(
     clippy::indexing_slicing,
     reason = "hot loop; every buffer has model.dof() entries (validated by the checked entry points)"
 )]
 #[inline]
-pub(crate) fn force_backward_pass(model: &Model, data: &mut Data, which: Output) {
-    for i in (0..model.dof()).rev() {
-        let value = data.s[i].dot(&data.f[i]);
-        match which {
-            Output::Tau => data.tau[i] = value,
-            Output::CoriolisProduct => data.coriolis_product[i] = value,
-            Output::Gravity => data.gravity[i] = value,
-        }
-        if let Some(p) = model.parents[i] {
-            let f = data.f[i];
-            data.f[p] += f;
+pub(crate) fn force_backward_pass(
+    parents: &[Option<usize>],
+    s: &[Motion],
+    f: &mut [Force],
+    out: &mut [f64],
+) {
+    for i in (0..parents.len()).rev() {
+        out[i] = s[i].dot(&f[i]);
+        if let Some(p) = parents[i] {
+            let fi = f[i];
+            f[p] += fi;
         }
     }
 }
 
-/// Which `Data` vector a backward pass writes.
-#[derive(Clone, Copy)]
-pub(crate) enum Output {
-    Tau,
-    CoriolisProduct,
-    Gravity,
+/// [`rnea_unchecked`] on slices, into `out` (not [`Data::tau`]).
+pub(crate) fn rnea_slices(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qdot: &[f64],
+    qddot: &[f64],
+    out: &mut [f64],
+) {
+    placement_pass(model, data, q);
+    motion_pass(model, data, qdot, Some(qddot), &gravity_acceleration(model));
+    force_backward_pass(&model.parents, &data.s, &mut data.f, out);
 }
 
 /// Rigid-body inverse dynamics `tau = M(q) q'' + C(q, q') q' + G(q)` (no friction) into
@@ -50,9 +58,16 @@ pub fn rnea_unchecked(
     qdot: &DVector<f64>,
     qddot: &DVector<f64>,
 ) {
-    placement_pass(model, data, q);
-    motion_pass(model, data, qdot, Some(qddot), &gravity_acceleration(model));
-    force_backward_pass(model, data, Output::Tau);
+    let mut tau = core::mem::replace(&mut data.tau, DVector::zeros(0));
+    rnea_slices(
+        model,
+        data,
+        q.as_slice(),
+        qdot.as_slice(),
+        qddot.as_slice(),
+        tau.as_mut_slice(),
+    );
+    data.tau = tau;
 }
 
 /// Rigid-body inverse dynamics `tau = M(q) q'' + C(q, q') q' + G(q)` (no friction) into
@@ -83,9 +98,14 @@ pub fn coriolis_product_unchecked(
     q: &DVector<f64>,
     qdot: &DVector<f64>,
 ) {
-    placement_pass(model, data, q);
-    motion_pass(model, data, qdot, None, &Motion::zero());
-    force_backward_pass(model, data, Output::CoriolisProduct);
+    placement_pass(model, data, q.as_slice());
+    motion_pass(model, data, qdot.as_slice(), None, &Motion::zero());
+    force_backward_pass(
+        &model.parents,
+        &data.s,
+        &mut data.f,
+        data.coriolis_product.as_mut_slice(),
+    );
 }
 
 /// `C(q, q') q'` into [`Data::coriolis_product`]. O(n).

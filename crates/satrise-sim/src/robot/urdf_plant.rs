@@ -6,18 +6,18 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::plant::Plant;
 
-use super::aba::aba_unchecked;
-use super::coriolis_matrix::mass_matrix_dot_unchecked;
-use super::crba::crba_unchecked;
+use super::aba::aba_slices;
+use super::coriolis_matrix::mass_matrix_dot_slices;
+use super::crba::crba_slices;
 use super::data::Data;
 use super::energy::energy_unchecked;
 use super::error::RobotError;
-use super::forward_dynamics::forward_dynamics_unchecked;
-use super::friction::friction_unchecked;
-use super::gravity::gravity_unchecked;
+use super::forward_dynamics::forward_dynamics_slices;
+use super::friction::{friction_add, friction_slices, friction_unchecked};
+use super::gravity::gravity_slices;
 use super::model::Model;
 use super::model_options::ModelOptions;
-use super::rnea::{coriolis_product_unchecked, rnea_unchecked};
+use super::rnea::{coriolis_product_unchecked, rnea_slices};
 
 const ABA_MIN_DOF_VALUE: usize = 12;
 
@@ -64,6 +64,65 @@ impl UrdfPlant {
     pub fn model(&self) -> &Model {
         &self.model
     }
+
+    // The plant's terms on slices of `dof()` entries (matrices column-major), written
+    // straight into the caller's buffers: the `Plant` impl below passes its `DVector`s'
+    // slices and the fixed-size simulation path (`crate::dim_plant`) its `Const<N>` vectors',
+    // so neither copies anything in or out. Lengths are the caller's contract (checked once
+    // before a run); a wrong one panics on indexing.
+
+    /// `M(q)` into `out` (n x n).
+    pub(crate) fn mass_matrix_into(&self, ws: &mut Data, q: &[f64], out: &mut [f64]) {
+        // Pairs not on one root-to-leaf path are structural zeros the CRBA never writes.
+        out.fill(0.0);
+        crba_slices(&self.model, ws, q, out);
+    }
+
+    /// `Mdot(q, q')` into `out` (n x n).
+    pub(crate) fn mass_matrix_dot_into(
+        &self,
+        ws: &mut Data,
+        q: &[f64],
+        qdot: &[f64],
+        out: &mut [f64],
+    ) {
+        mass_matrix_dot_slices(&self.model, ws, q, qdot, out);
+    }
+
+    /// `G(q)` into `out`.
+    pub(crate) fn gravity_into(&self, ws: &mut Data, q: &[f64], out: &mut [f64]) {
+        gravity_slices(&self.model, ws, q, out);
+    }
+
+    /// `F(q')` into `out`.
+    pub(crate) fn friction_into(&self, qdot: &[f64], out: &mut [f64]) {
+        friction_slices(&self.model, qdot, out);
+    }
+
+    /// `M q'' + C q' + G + F` into `out`.
+    pub(crate) fn inverse_dynamics_into(
+        &self,
+        ws: &mut Data,
+        [q, qdot, qddot]: [&[f64]; 3],
+        out: &mut [f64],
+    ) {
+        rnea_slices(&self.model, ws, q, qdot, qddot, out);
+        friction_add(&self.model, qdot, out);
+    }
+
+    /// `q''` under `tau` into `out`; `false` when `M(q)` could not be factorised.
+    pub(crate) fn forward_dynamics_into(
+        &self,
+        ws: &mut Data,
+        args: [&[f64]; 3],
+        out: &mut [f64],
+    ) -> bool {
+        if self.model.dof() >= Self::ABA_MIN_DOF {
+            aba_slices(&self.model, ws, args, true, out)
+        } else {
+            forward_dynamics_slices(&self.model, ws, args, true, out)
+        }
+    }
 }
 
 impl Plant for UrdfPlant {
@@ -78,8 +137,7 @@ impl Plant for UrdfPlant {
     }
 
     fn mass_matrix(&self, ws: &mut Data, q: &DVector<f64>, out: &mut DMatrix<f64>) {
-        crba_unchecked(&self.model, ws, q);
-        out.copy_from(&ws.mass);
+        self.mass_matrix_into(ws, q.as_slice(), out.as_mut_slice());
     }
 
     fn mass_matrix_dot(
@@ -89,8 +147,7 @@ impl Plant for UrdfPlant {
         qdot: &DVector<f64>,
         out: &mut DMatrix<f64>,
     ) {
-        mass_matrix_dot_unchecked(&self.model, ws, q, qdot);
-        out.copy_from(&ws.mass_dot);
+        self.mass_matrix_dot_into(ws, q.as_slice(), qdot.as_slice(), out.as_mut_slice());
     }
 
     fn coriolis_product(
@@ -105,8 +162,7 @@ impl Plant for UrdfPlant {
     }
 
     fn gravity(&self, ws: &mut Data, q: &DVector<f64>, out: &mut DVector<f64>) {
-        gravity_unchecked(&self.model, ws, q);
-        out.copy_from(&ws.gravity);
+        self.gravity_into(ws, q.as_slice(), out.as_mut_slice());
     }
 
     fn friction(&self, qdot: &DVector<f64>, out: &mut DVector<f64>) {
@@ -121,9 +177,11 @@ impl Plant for UrdfPlant {
         qddot: &DVector<f64>,
         out: &mut DVector<f64>,
     ) {
-        rnea_unchecked(&self.model, ws, q, qdot, qddot);
-        friction_unchecked(&self.model, qdot, out);
-        *out += &ws.tau;
+        self.inverse_dynamics_into(
+            ws,
+            [q.as_slice(), qdot.as_slice(), qddot.as_slice()],
+            out.as_mut_slice(),
+        );
     }
 
     fn forward_dynamics(
@@ -134,15 +192,12 @@ impl Plant for UrdfPlant {
         tau: &DVector<f64>,
         out: &mut DVector<f64>,
     ) -> bool {
-        let ok = if self.model.dof() >= Self::ABA_MIN_DOF {
-            aba_unchecked(&self.model, ws, q, qdot, tau, true)
-        } else {
-            forward_dynamics_unchecked(&self.model, ws, q, qdot, tau, true)
-        };
-        if ok {
-            out.copy_from(&ws.qddot);
-        }
-        ok
+        // On failure `out` holds partial values (unspecified by the contract).
+        self.forward_dynamics_into(
+            ws,
+            [q.as_slice(), qdot.as_slice(), tau.as_slice()],
+            out.as_mut_slice(),
+        )
     }
 
     fn energy(&self, ws: &mut Data, q: &DVector<f64>, qdot: &DVector<f64>) -> f64 {
