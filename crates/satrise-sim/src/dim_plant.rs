@@ -44,6 +44,20 @@ where
         out: &mut OMatrix<f64, D, D>,
     );
 
+    /// `M(q)` into `m` and `Mdot(q, q')` into `m_dot` (by default the two calls above; a
+    /// plant whose `Mdot` algorithm yields `M` on the way overrides it).
+    fn dim_mass_matrix_and_dot(
+        &self,
+        ws: &mut Self::DimWorkspace,
+        q: &OVector<f64, D>,
+        qdot: &OVector<f64, D>,
+        m: &mut OMatrix<f64, D, D>,
+        m_dot: &mut OMatrix<f64, D, D>,
+    ) {
+        self.dim_mass_matrix(ws, q, m);
+        self.dim_mass_matrix_dot(ws, q, qdot, m_dot);
+    }
+
     /// `G(q)` into `out`.
     fn dim_gravity(
         &self,
@@ -172,6 +186,24 @@ impl<const N: usize> DimPlant<Const<N>> for AnyPlant {
         }
     }
 
+    fn dim_mass_matrix_and_dot(
+        &self,
+        ws: &mut FixedWorkspace,
+        q: &OVector<f64, Const<N>>,
+        qdot: &OVector<f64, Const<N>>,
+        m: &mut OMatrix<f64, Const<N>, Const<N>>,
+        m_dot: &mut OMatrix<f64, Const<N>, Const<N>>,
+    ) {
+        if let (Self::Urdf(p), AnyWorkspace::Urdf(w)) = (self, &mut ws.inner) {
+            // One kinematics pass for both (the CRBA's M is a by-product of the C(q, q') one).
+            let args = [q.as_slice(), qdot.as_slice()];
+            p.mass_matrix_and_dot_into(w, args, m.as_mut_slice(), m_dot.as_mut_slice());
+        } else {
+            self.dim_mass_matrix(ws, q, m);
+            self.dim_mass_matrix_dot(ws, q, qdot, m_dot);
+        }
+    }
+
     fn dim_gravity(
         &self,
         ws: &mut FixedWorkspace,
@@ -279,6 +311,20 @@ where
     ) {
         self.inner.dim_mass_matrix_dot(&mut ws.inner, q, qdot, out);
         *out *= self.inertia_scale;
+    }
+
+    fn dim_mass_matrix_and_dot(
+        &self,
+        ws: &mut Self::DimWorkspace,
+        q: &OVector<f64, Const<N>>,
+        qdot: &OVector<f64, Const<N>>,
+        m: &mut OMatrix<f64, Const<N>, Const<N>>,
+        m_dot: &mut OMatrix<f64, Const<N>, Const<N>>,
+    ) {
+        self.inner
+            .dim_mass_matrix_and_dot(&mut ws.inner, q, qdot, m, m_dot);
+        *m *= self.inertia_scale;
+        *m_dot *= self.inertia_scale;
     }
 
     fn dim_gravity(

@@ -507,8 +507,13 @@ where
         }
         let model = sim.model;
         if needs.inertia {
-            model.dim_mass_matrix(&mut p.model_ws, &p.q_meas, &mut p.m);
-            model.dim_mass_matrix_dot(&mut p.model_ws, &p.q_meas, &p.qdot_meas, &mut p.m_dot);
+            model.dim_mass_matrix_and_dot(
+                &mut p.model_ws,
+                &p.q_meas,
+                &p.qdot_meas,
+                &mut p.m,
+                &mut p.m_dot,
+            );
         }
         if needs.bias {
             p.net.fill(0.0);
@@ -630,10 +635,13 @@ where
         reference_at(sim.trajectory, p, t);
         p.q_meas.copy_from(q);
         p.qdot_meas.copy_from(qdot);
-        sim.model
-            .dim_mass_matrix(&mut p.model_ws, &p.q_meas, &mut p.m);
-        sim.model
-            .dim_mass_matrix_dot(&mut p.model_ws, &p.q_meas, &p.qdot_meas, &mut p.m_dot);
+        sim.model.dim_mass_matrix_and_dot(
+            &mut p.model_ws,
+            &p.q_meas,
+            &p.qdot_meas,
+            &mut p.m,
+            &mut p.m_dot,
+        );
     }
 
     /// One classical RK4 step of size `h` from `(t0, x)` with `k1 = f(t0, x)` already in

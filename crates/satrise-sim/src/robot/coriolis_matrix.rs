@@ -28,17 +28,32 @@ pub fn coriolis_matrix_unchecked(
     q: &DVector<f64>,
     qdot: &DVector<f64>,
 ) {
-    coriolis_matrix_slices(model, data, q.as_slice(), qdot.as_slice());
+    ensure_square(&mut data.mass, model.dof());
+    let mut mass = core::mem::replace(&mut data.mass, DMatrix::zeros(0, 0));
+    coriolis_matrix_slices(
+        model,
+        data,
+        q.as_slice(),
+        qdot.as_slice(),
+        mass.as_mut_slice(),
+    );
+    data.mass = mass;
 }
 
-/// [`coriolis_matrix_unchecked`] on slices.
+/// [`coriolis_matrix_unchecked`] on slices, with `M` into the column-major `n x n` slice
+/// `mass` (only the entries of pairs on one root-to-leaf path are written).
 #[allow(
     clippy::indexing_slicing,
     reason = "hot loop; every buffer has model.dof() entries (validated by the checked entry point)"
 )]
-fn coriolis_matrix_slices(model: &Model, data: &mut Data, q: &[f64], qdot: &[f64]) {
+fn coriolis_matrix_slices(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qdot: &[f64],
+    mass: &mut [f64],
+) {
     let n = model.dof();
-    ensure_square(&mut data.mass, n);
     ensure_square(&mut data.coriolis, n);
     placement_pass(model, data, q);
     motion_pass(model, data, qdot, None, &Motion::zero());
@@ -47,13 +62,7 @@ fn coriolis_matrix_slices(model: &Model, data: &mut Data, q: &[f64], qdot: &[f64
         data.composite_b[i] = data.body_inertia[i].coriolis_split(&data.v[i]);
     }
     for i in (0..n).rev() {
-        crba_backward_step(
-            &model.parents,
-            &data.composite[i],
-            &data.s,
-            i,
-            data.mass.as_mut_slice(),
-        );
+        crba_backward_step(&model.parents, &data.composite[i], &data.s, i, mass);
         let ic = data.composite[i];
         let bc = data.composite_b[i];
         let s = data.s[i].to_vector();
@@ -129,7 +138,27 @@ pub(crate) fn mass_matrix_dot_slices(
     qdot: &[f64],
     out: &mut [f64],
 ) {
-    coriolis_matrix_slices(model, data, q, qdot);
+    ensure_square(&mut data.mass, model.dof());
+    let mut mass = core::mem::replace(&mut data.mass, DMatrix::zeros(0, 0));
+    mass_matrix_and_dot_slices(model, data, [q, qdot], mass.as_mut_slice(), out);
+    data.mass = mass;
+}
+
+/// `M(q)` into `mass` (only the entries of pairs on one root-to-leaf path are written: the
+/// same numbers as [`crba`](super::crba), from the same composite inertias) and
+/// `Mdot(q, q')` into `out` (every entry), column-major `n x n` slices, in one pass.
+#[allow(
+    clippy::indexing_slicing,
+    reason = "i, j < model.dof(); matrices are dof x dof"
+)]
+pub(crate) fn mass_matrix_and_dot_slices(
+    model: &Model,
+    data: &mut Data,
+    [q, qdot]: [&[f64]; 2],
+    mass: &mut [f64],
+    out: &mut [f64],
+) {
+    coriolis_matrix_slices(model, data, q, qdot, mass);
     let n = model.dof();
     for j in 0..n {
         for i in 0..n {

@@ -1,9 +1,12 @@
 //! The [`Data`] workspace: every buffer the algorithms write, preallocated from a [`Model`].
 
-use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector3, Vector6};
 
-use super::model::Model;
-use super::spatial::{Force, Motion, Se3, SpatialInertia};
+use super::model::{JointKind, Model};
+use super::spatial::{Force, Motion, Se3, SpatialInertia, skew};
+
+/// A revolute joint's `(axis, [axis]x, [axis]x^2)`.
+pub(crate) type Rodrigues = (Vector3<f64>, Matrix3<f64>, Matrix3<f64>);
 
 /// Workspace for the algorithms of one [`Model`] (Pinocchio's `Data`). Build it once with
 /// [`Data::new`]; algorithms then allocate nothing, except that the dense `n x n` matrices
@@ -44,6 +47,10 @@ pub struct Data {
     pub(crate) aba_bias_u: Vec<f64>,
     /// ABA's body accelerations (world frame, with the base at `(-g, 0)`).
     pub(crate) aba_a: Vec<Vector6<f64>>,
+    /// `(axis, [axis]x, [axis]x^2)` of each revolute joint of the model this workspace was
+    /// built for (`None` for a prismatic one), the constants of its Rodrigues rotation
+    /// ([`Se3::rotation_from_skew`]); used only while the model's axis is the same.
+    pub(crate) rodrigues: Vec<Option<Rodrigues>>,
     pub(crate) mass: DMatrix<f64>,
     pub(crate) coriolis: DMatrix<f64>,
     pub(crate) mass_dot: DMatrix<f64>,
@@ -76,6 +83,17 @@ impl Data {
             aba_d: vec![0.0; n],
             aba_bias_u: vec![0.0; n],
             aba_a: vec![Vector6::zeros(); n],
+            rodrigues: model
+                .kinds
+                .iter()
+                .map(|kind| match kind {
+                    JointKind::Revolute { axis } => {
+                        let k = skew(axis);
+                        Some((*axis, k, k * k))
+                    }
+                    JointKind::Prismatic { .. } => None,
+                })
+                .collect(),
             mass: DMatrix::zeros(0, 0),
             coriolis: DMatrix::zeros(0, 0),
             mass_dot: DMatrix::zeros(0, 0),

@@ -7,7 +7,7 @@ use super::data::Data;
 use super::dimension_check::check;
 use super::error::RobotError;
 use super::model::{JointKind, Model};
-use super::spatial::{Motion, SpatialInertia};
+use super::spatial::{Motion, Se3, SpatialInertia};
 
 /// Placement pass (slices of `model.dof()` entries): `oMi`, world `S_i` and world body inertias for configuration `q`.
 #[allow(
@@ -19,7 +19,15 @@ use super::spatial::{Motion, SpatialInertia};
 pub(crate) fn placement_pass(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 0..model.dof() {
         let kind = &model.kinds[i];
-        let local = model.placements[i].compose(&kind.transform(q[i]));
+        // The joint's motion `kind.transform(q)`, with the Rodrigues constants of `data` when
+        // they are this joint's (a `Data` may be used with another model of the same size).
+        let joint = match (kind, data.rodrigues.get(i)) {
+            (JointKind::Revolute { axis }, Some(Some((a, k, k2)))) if a == axis => {
+                Se3::rotation_from_skew(k, k2, q[i])
+            }
+            _ => kind.transform(q[i]),
+        };
+        let local = model.placements[i].compose(&joint);
         let o = match model.parents[i] {
             Some(p) => data.placements[p].compose(&local),
             None => local,

@@ -217,10 +217,17 @@ impl Se3 {
     /// A pure rotation of `angle` (rad) about the unit `axis` (Rodrigues' formula).
     #[inline]
     pub fn rotation_about(axis: &Vector3<f64>, angle: f64) -> Self {
-        let (s, c) = satrise_core::math::sin_cos(angle);
         let k = skew(axis);
+        Self::rotation_from_skew(&k, &(k * k), angle)
+    }
+
+    /// [`Se3::rotation_about`] from `K = [axis]x` and `K^2` (a joint's constants, which the
+    /// placement pass computes once per workspace instead of at every call).
+    #[inline]
+    pub(crate) fn rotation_from_skew(k: &Matrix3<f64>, k2: &Matrix3<f64>, angle: f64) -> Self {
+        let (s, c) = satrise_core::math::sin_cos(angle);
         Self {
-            rotation: Matrix3::identity() + k * s + k * k * (1.0 - c),
+            rotation: Matrix3::identity() + k * s + k2 * (1.0 - c),
             translation: Vector3::zeros(),
         }
     }

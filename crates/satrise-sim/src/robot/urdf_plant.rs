@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::plant::Plant;
 
 use super::aba::aba_slices;
-use super::coriolis_matrix::mass_matrix_dot_slices;
+use super::coriolis_matrix::{mass_matrix_and_dot_slices, mass_matrix_dot_slices};
 use super::crba::crba_slices;
 use super::data::Data;
 use super::energy::energy_unchecked;
@@ -87,6 +87,19 @@ impl UrdfPlant {
         out: &mut [f64],
     ) {
         mass_matrix_dot_slices(&self.model, ws, q, qdot, out);
+    }
+
+    /// `M(q)` into `mass` and `Mdot(q, q')` into `mass_dot` (n x n each) in one pass (the
+    /// same numbers as [`Self::mass_matrix_into`] and [`Self::mass_matrix_dot_into`]).
+    pub(crate) fn mass_matrix_and_dot_into(
+        &self,
+        ws: &mut Data,
+        args: [&[f64]; 2],
+        mass: &mut [f64],
+        mass_dot: &mut [f64],
+    ) {
+        mass.fill(0.0);
+        mass_matrix_and_dot_slices(&self.model, ws, args, mass, mass_dot);
     }
 
     /// `G(q)` into `out`.
