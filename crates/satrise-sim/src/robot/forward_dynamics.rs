@@ -1,6 +1,6 @@
 //! Forward dynamics by CRBA + in-place Cholesky (no allocation).
 
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 
 use super::data::{Data, ensure_square};
 use super::dimension_check::check;
@@ -9,65 +9,52 @@ use super::error::RobotError;
 use super::friction::friction_slices;
 use super::model::Model;
 
-// The factor is stored row by row (`L[i][k]` at `l[k + i n]`, i.e. `L^T` column-major), so
-// that the inner products of the factorisation and of the forward substitution run over
-// contiguous memory; the operations and their order are those of the textbook column-wise
-// (left-looking) Cholesky, so the results are the same numbers.
-
-/// In-place Cholesky `A = L L^T` of the symmetric `n x n` matrix `a` (column-major, both
-/// triangles; only the lower one is read) into `l` (row-wise, see above; entries above the
-/// diagonal of `L` are not written). Returns `false` if `a` is not positive definite or not
-/// finite.
+/// In-place Cholesky `A = L L^T` of the lower triangle of `l` (copied from `a`). Returns
+/// `false` if `a` is not positive definite or not finite.
 #[allow(
     clippy::indexing_slicing,
     reason = "square matrices of the same size, checked by the caller"
 )]
-fn cholesky_into(a: &[f64], l: &mut [f64], n: usize) -> bool {
+fn cholesky_into(a: &DMatrix<f64>, l: &mut DMatrix<f64>) -> bool {
+    let n = a.nrows();
     for j in 0..n {
-        let (done, rest) = l.split_at_mut(j * n + n);
-        let row_j = &mut done[j * n..];
-        let mut d = a[j + j * n];
-        for &x in &row_j[..j] {
-            d -= x * x;
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= l[(j, k)] * l[(j, k)];
         }
         if !(d > 0.0 && d.is_finite()) {
             return false;
         }
         let d = d.sqrt();
-        row_j[j] = d;
-        let row_j = &row_j[..j];
-        for (row_i, &a_ij) in rest.chunks_exact_mut(n).zip(&a[j * n + j + 1..j * n + n]) {
-            let mut s = a_ij;
-            for (x, y) in row_i[..j].iter().zip(row_j) {
-                s -= x * y;
+        l[(j, j)] = d;
+        for i in (j + 1)..n {
+            let mut s = a[(i, j)];
+            for k in 0..j {
+                s -= l[(i, k)] * l[(j, k)];
             }
-            row_i[j] = s / d;
+            l[(i, j)] = s / d;
         }
     }
     true
 }
 
-/// Solves `L L^T x = b` in place (`x` holds `b` on entry; `l` row-wise as above).
+/// Solves `L L^T x = b` in place (`x` holds `b` on entry).
 #[allow(clippy::indexing_slicing, reason = "sizes checked by the caller")]
-fn cholesky_solve(l: &[f64], x: &mut [f64], n: usize) {
+fn cholesky_solve(l: &DMatrix<f64>, x: &mut [f64]) {
+    let n = l.nrows();
     for i in 0..n {
-        let row_i = &l[i * n..i * n + n];
-        let (done, rest) = x.split_at_mut(i);
-        let mut s = rest[0];
-        for (a, b) in row_i[..i].iter().zip(done.iter()) {
-            s -= a * b;
+        let mut s = x[i];
+        for k in 0..i {
+            s -= l[(i, k)] * x[k];
         }
-        rest[0] = s / row_i[i];
+        x[i] = s / l[(i, i)];
     }
     for i in (0..n).rev() {
-        let (head, tail) = x.split_at_mut(i + 1);
-        let mut s = head[i];
-        // Column i of L below the diagonal: L[k][i] at l[i + k n], k > i.
-        let below = l.get(i + (i + 1) * n..).unwrap_or_default();
-        for (a, b) in below.iter().step_by(n).zip(tail.iter()) {
-            s -= a * b;
+        let mut s = x[i];
+        for k in (i + 1)..n {
+            s -= l[(k, i)] * x[k];
         }
-        head[i] = s / l[i + i * n];
+        x[i] = s / l[(i, i)];
     }
 }
 
@@ -121,12 +108,11 @@ pub(crate) fn forward_dynamics_slices(
     {
         *x = t - c - g - f;
     }
-    let n = model.dof();
-    ensure_square(&mut data.cholesky, n);
-    if !cholesky_into(data.mass.as_slice(), data.cholesky.as_mut_slice(), n) {
+    ensure_square(&mut data.cholesky, model.dof());
+    if !cholesky_into(&data.mass, &mut data.cholesky) {
         return false;
     }
-    cholesky_solve(data.cholesky.as_slice(), out, n);
+    cholesky_solve(&data.cholesky, out);
     true
 }
 
