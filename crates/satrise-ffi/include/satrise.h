@@ -341,6 +341,10 @@ enum SatriseArg
      * Not an argument (the error is not about one).
      */
     SATRISE_ARG_NONE = 15,
+    /**
+     * The per-joint `alpha3` array of `satrise_f64_init_alpha3` / `satrise_f32_init_alpha3`.
+     */
+    SATRISE_ARG_ALPHA3 = 16,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -974,6 +978,28 @@ SatriseStatus satrise_f64_init(struct SatriseF64 *storage,
                                struct SatriseErrorDetail *err);
 
 /**
+ * [`satrise_f64_init`] with one alpha3 per joint (`A3 = diag(alpha3_i)` in (8) and (15), the
+ * Rust `Gains::with_alpha3`): `alpha3` holds `n` values, `n` equal to `gains->n`;
+ * `gains->alpha3` is not used. The gains of `satrise_f64_design` have one alpha3 for every
+ * joint; per-joint values come from `satrise gains` or the Rust and Python designers.
+ *
+ * Returns what [`satrise_f64_init`] returns, and `NULL_POINTER` (`which` =
+ * `SATRISE_ARG_ALPHA3`) for a NULL `alpha3`, `GAIN_DIMENSION` (`which` =
+ * `SATRISE_PARAM_ALPHA3`, `expected` = `gains->n`, `got` = `n`) when `n` differs from
+ * `gains->n`, `GAIN_NON_FINITE` or `GAIN_OUT_OF_RANGE` (`which` = `SATRISE_PARAM_ALPHA3`)
+ * for an entry that is not finite and `> 0`.
+ *
+ * # Safety
+ * As [`satrise_f64_init`]; `alpha3` is NULL or valid for `n` reads (no alignment needed).
+ */
+SatriseStatus satrise_f64_init_alpha3(struct SatriseF64 *storage,
+                                      const struct SatriseGainsF64 *gains,
+                                      size_t n,
+                                      const double *alpha3,
+                                      uint32_t law,
+                                      struct SatriseErrorDetail *err);
+
+/**
  * Marks caller-owned storage as holding no controller (optional: the storage owns no
  * resources). Later calls on it return `SATRISE_STATUS_NOT_INITIALIZED`. NULL is ignored.
  *
@@ -1130,6 +1156,19 @@ SatriseStatus satrise_f32_init(struct SatriseF32 *storage,
                                const struct SatriseGainsF32 *gains,
                                uint32_t law,
                                struct SatriseErrorDetail *err);
+
+/**
+ * [`satrise_f64_init_alpha3`] in `f32`.
+ *
+ * # Safety
+ * As [`satrise_f64_init_alpha3`], for a `SatriseF32`, `SatriseGainsF32` and `float` alpha3.
+ */
+SatriseStatus satrise_f32_init_alpha3(struct SatriseF32 *storage,
+                                      const struct SatriseGainsF32 *gains,
+                                      size_t n,
+                                      const float *alpha3,
+                                      uint32_t law,
+                                      struct SatriseErrorDetail *err);
 
 /**
  * [`satrise_f64_deinit`] in `f32`.

@@ -55,6 +55,24 @@ unsafe fn init_entry<T: Real>(
 }
 
 /// # Safety
+/// As [`satrise_f64_init_alpha3`].
+unsafe fn init_alpha3_entry<T: Real>(
+    storage: *mut T::Storage,
+    gains: *const T::CGains,
+    n: usize,
+    alpha3: *const T,
+    law: u32,
+    err: *mut SatriseErrorDetail,
+) -> SatriseStatus {
+    // SAFETY: forwarded contract.
+    let r = guard(|| unsafe {
+        handle::init_alpha3::<T>(storage, gains, Some((n, alpha3)), law, false)
+    });
+    // SAFETY: forwarded contract.
+    unsafe { reported(r, err) }
+}
+
+/// # Safety
 /// As [`satrise_f64_create`].
 #[cfg(feature = "alloc")]
 unsafe fn create_entry<T: Real>(
@@ -282,6 +300,32 @@ pub unsafe extern "C" fn satrise_f64_init(
     unsafe { init_entry::<f64>(storage, gains, law, err) }
 }
 
+/// [`satrise_f64_init`] with one alpha3 per joint (`A3 = diag(alpha3_i)` in (8) and (15), the
+/// Rust `Gains::with_alpha3`): `alpha3` holds `n` values, `n` equal to `gains->n`;
+/// `gains->alpha3` is not used. The gains of `satrise_f64_design` have one alpha3 for every
+/// joint; per-joint values come from `satrise gains` or the Rust and Python designers.
+///
+/// Returns what [`satrise_f64_init`] returns, and `NULL_POINTER` (`which` =
+/// `SATRISE_ARG_ALPHA3`) for a NULL `alpha3`, `GAIN_DIMENSION` (`which` =
+/// `SATRISE_PARAM_ALPHA3`, `expected` = `gains->n`, `got` = `n`) when `n` differs from
+/// `gains->n`, `GAIN_NON_FINITE` or `GAIN_OUT_OF_RANGE` (`which` = `SATRISE_PARAM_ALPHA3`)
+/// for an entry that is not finite and `> 0`.
+///
+/// # Safety
+/// As [`satrise_f64_init`]; `alpha3` is NULL or valid for `n` reads (no alignment needed).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn satrise_f64_init_alpha3(
+    storage: *mut SatriseF64,
+    gains: *const SatriseGainsF64,
+    n: usize,
+    alpha3: *const f64,
+    law: u32,
+    err: *mut SatriseErrorDetail,
+) -> SatriseStatus {
+    // SAFETY: the same contract.
+    unsafe { init_alpha3_entry::<f64>(storage, gains, n, alpha3, law, err) }
+}
+
 /// Marks caller-owned storage as holding no controller (optional: the storage owns no
 /// resources). Later calls on it return `SATRISE_STATUS_NOT_INITIALIZED`. NULL is ignored.
 ///
@@ -493,6 +537,23 @@ pub unsafe extern "C" fn satrise_f32_init(
 ) -> SatriseStatus {
     // SAFETY: the same contract.
     unsafe { init_entry::<f32>(storage, gains, law, err) }
+}
+
+/// [`satrise_f64_init_alpha3`] in `f32`.
+///
+/// # Safety
+/// As [`satrise_f64_init_alpha3`], for a `SatriseF32`, `SatriseGainsF32` and `float` alpha3.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn satrise_f32_init_alpha3(
+    storage: *mut SatriseF32,
+    gains: *const SatriseGainsF32,
+    n: usize,
+    alpha3: *const f32,
+    law: u32,
+    err: *mut SatriseErrorDetail,
+) -> SatriseStatus {
+    // SAFETY: the same contract.
+    unsafe { init_alpha3_entry::<f32>(storage, gains, n, alpha3, law, err) }
 }
 
 /// [`satrise_f64_deinit`] in `f32`.

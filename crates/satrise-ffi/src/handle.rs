@@ -221,6 +221,19 @@ fn core_gains<T: Real, const N: usize>(g: &T::CGains) -> Result<Gains<T, Const<N
     Gains::new(a1, a2, a3, v, g2, beta)
 }
 
+/// [`core_gains`] with one alpha3 per joint (`Gains::with_alpha3`): the first `N` entries of
+/// `alpha3`; the struct's own `alpha3` is not used.
+fn core_gains_alpha3<T: Real, const N: usize>(
+    g: &T::CGains,
+    alpha3: &[T; SATRISE_MAX_DOF],
+) -> Result<Gains<T, Const<N>>, GainError> {
+    let (_, [a1, a2, _], gamma1, [g2, beta]) = T::gains_fields(g);
+    let at = |v: &[T; SATRISE_MAX_DOF], i: usize| v.get(i).copied().unwrap_or_else(T::zero);
+    let v = SVector::<T, N>::from_fn(|i, _| at(&gamma1, i));
+    let a3 = SVector::<T, N>::from_fn(|i, _| at(alpha3, i));
+    Gains::new(a1, a2, at(alpha3, 0), v, g2, beta)?.with_alpha3(a3)
+}
+
 /// The C struct of core gains.
 fn c_gains<T: Real, const N: usize>(g: &Gains<T, Const<N>>) -> T::CGains {
     let mut gamma1 = [T::zero(); SATRISE_MAX_DOF];
@@ -295,10 +308,25 @@ fn gain_dof(got: usize) -> FfiError {
 impl<T: Real> Handle<T> {
     /// A controller in Idle from the C gains.
     pub(crate) fn new(g: &T::CGains, law: u32, heap: bool) -> Result<Self, FfiError> {
+        Self::with_alpha3(g, None, law, heap)
+    }
+
+    /// A controller in Idle from the C gains, with one alpha3 per joint when `alpha3` is
+    /// given (its first `n` entries; the struct's `alpha3` is then not used).
+    pub(crate) fn with_alpha3(
+        g: &T::CGains,
+        alpha3: Option<&[T; SATRISE_MAX_DOF]>,
+        law: u32,
+        heap: bool,
+    ) -> Result<Self, FfiError> {
         let law = parse_law(law)?;
         let (n, ..) = T::gains_fields(g);
         let ctrl: AnyN<T> = with_dof!(n, N => {
-            let gains = core_gains::<T, N>(g).map_err(FfiError::Gain)?;
+            let gains = match alpha3 {
+                None => core_gains::<T, N>(g),
+                Some(a3) => core_gains_alpha3::<T, N>(g, a3),
+            }
+            .map_err(FfiError::Gain)?;
             SatRise::new(gains, law).into()
         }, else return Err(gain_dof(n)));
         Ok(Self {
@@ -501,6 +529,54 @@ pub(crate) unsafe fn init<T: Real>(
     law: u32,
     heap: bool,
 ) -> Result<(), FfiError> {
+    // SAFETY: forwarded contract; no alpha3 array is read.
+    unsafe { init_alpha3::<T>(storage, gains, None, law, heap) }
+}
+
+/// Reads the per-joint alpha3 array of `satrise_*_init_alpha3`: `n` values, the gains' `n`
+/// in `1..=SATRISE_MAX_DOF` (else `GAIN_DIMENSION` naming the number of joints) and `n` equal
+/// to it (else `GAIN_DIMENSION` naming alpha3).
+///
+/// # Safety
+/// `alpha3` is NULL or valid for `n` reads (no alignment needed).
+pub(crate) unsafe fn read_alpha3<T: Real>(
+    gains_n: usize,
+    n: usize,
+    alpha3: *const T,
+) -> Result<[T; SATRISE_MAX_DOF], FfiError> {
+    if alpha3.is_null() {
+        return Err(FfiError::Null(SatriseArg::Alpha3));
+    }
+    if !(1..=SATRISE_MAX_DOF).contains(&gains_n) {
+        return Err(gain_dof(gains_n));
+    }
+    if n != gains_n {
+        return Err(FfiError::Gain(GainError::DimensionMismatch {
+            param: satrise_core::Param::Alpha3,
+            expected: gains_n,
+            got: n,
+        }));
+    }
+    let mut out = [T::zero(); SATRISE_MAX_DOF];
+    for (i, dst) in out.iter_mut().enumerate().take(n) {
+        // SAFETY: i < n and `alpha3` is valid for n reads (the caller's contract).
+        *dst = unsafe { alpha3.add(i).read_unaligned() };
+    }
+    Ok(out)
+}
+
+/// [`init`] with one alpha3 per joint: `alpha3` is `Some((n, array))`, checked by
+/// [`read_alpha3`] against the gains' `n`.
+///
+/// # Safety
+/// As [`init`]; the array is NULL or valid for its `n` reads.
+pub(crate) unsafe fn init_alpha3<T: Real>(
+    storage: *mut T::Storage,
+    gains: *const T::CGains,
+    alpha3: Option<(usize, *const T)>,
+    law: u32,
+    heap: bool,
+) -> Result<(), FfiError> {
     if storage.is_null() {
         return Err(FfiError::Null(SatriseArg::Controller));
     }
@@ -512,7 +588,13 @@ pub(crate) unsafe fn init<T: Real>(
     } else {
         // SAFETY: non-NULL and valid for one read (the caller's contract).
         let g = unsafe { gains.read_unaligned() };
-        Handle::<T>::new(&g, law, heap)
+        let (gains_n, ..) = T::gains_fields(&g);
+        match alpha3 {
+            None => Handle::<T>::new(&g, law, heap),
+            // SAFETY: forwarded contract.
+            Some((n, p)) => unsafe { read_alpha3::<T>(gains_n, n, p) }
+                .and_then(|a3| Handle::<T>::with_alpha3(&g, Some(&a3), law, heap)),
+        }
     };
     match handle {
         Ok(h) => {

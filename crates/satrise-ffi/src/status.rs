@@ -105,6 +105,8 @@ pub enum SatriseArg {
     Out = 14,
     /// Not an argument (the error is not about one).
     None = 15,
+    /// The per-joint `alpha3` array of `satrise_f64_init_alpha3` / `satrise_f32_init_alpha3`.
+    Alpha3 = 16,
 }
 
 /// A gain or design parameter (`SatriseErrorDetail::which` for the `GAIN_*` codes).
@@ -429,6 +431,7 @@ const fn arg_name(a: SatriseArg) -> &'static str {
         SatriseArg::Gamma1 => "gamma1",
         SatriseArg::Out => "out",
         SatriseArg::None => "(none)",
+        SatriseArg::Alpha3 => "alpha3",
     }
 }
 
