@@ -228,6 +228,30 @@ fn feasible(a: &Matrix4<f64>, sigma: f64) -> Result<Option<Matrix4<f64>>, Certif
     }
 }
 
+/// `max Re(eig A)` of the linearisation `a` of the given gains when the Routh-Hurwitz test
+/// passes, else `NaN`. The closed-form test first; the eigenvalues by a Schur decomposition
+/// with a bounded number of sweeps (nalgebra's `complex_eigenvalues` iterates without a limit
+/// and never returned for gains of 1e308, seen in the mutated-scenario tests).
+fn hurwitz_abscissa(
+    a: &Matrix4<f64>,
+    alpha1: f64,
+    alpha2: f64,
+    alpha3: f64,
+    gamma1: f64,
+    gamma2: f64,
+) -> f64 {
+    if !hurwitz_check(0, alpha1, alpha2, alpha3, gamma1, gamma2).holds() {
+        return f64::NAN;
+    }
+    nalgebra::linalg::Schur::try_new(*a, f64::EPSILON, 10_000).map_or(f64::NAN, |schur| {
+        schur
+            .complex_eigenvalues()
+            .iter()
+            .map(|z| z.re)
+            .fold(f64::NEG_INFINITY, f64::max)
+    })
+}
+
 /// The certificate of one joint with gains `alpha1, alpha2, alpha3, gamma1, gamma2`
 /// (see the [module docs](self)), the decay rate maximised to a relative `1e-4`.
 ///
@@ -266,22 +290,8 @@ pub fn certify(
         }
     }
     let a = linearisation(alpha1, alpha2, alpha3, gamma1, gamma2);
-    // The closed-form test first; the eigenvalues by a Schur decomposition with a bounded
-    // number of sweeps (nalgebra's `complex_eigenvalues` iterates without a limit and never
-    // returned for gains of 1e308, seen in the mutated-scenario tests).
-    let hurwitz = hurwitz_check(0, alpha1, alpha2, alpha3, gamma1, gamma2).holds();
-    let abscissa = if hurwitz {
-        nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 10_000).map_or(f64::NAN, |schur| {
-            schur
-                .complex_eigenvalues()
-                .iter()
-                .map(|z| z.re)
-                .fold(f64::NEG_INFINITY, f64::max)
-        })
-    } else {
-        f64::NAN
-    };
-    if !(hurwitz && abscissa < 0.0) {
+    let abscissa = hurwitz_abscissa(&a, alpha1, alpha2, alpha3, gamma1, gamma2);
+    if abscissa.is_nan() || abscissa >= 0.0 {
         return Err(CertificateError::NotHurwitz(abscissa));
     }
     // Solve for X^ = T X T in the balanced coordinates z = T z^ (the structure is kept by a
@@ -421,6 +431,23 @@ pub fn design_max_decay(
                 {
                     continue;
                 }
+                // The certified sigma is at most the structure-free supremum -max Re(eig A):
+                // skip the SDPs of a candidate that cannot beat the best so far.
+                if let Some(b) = &best {
+                    let bound = g
+                        .gamma1()
+                        .iter()
+                        .zip(g.alpha3().iter())
+                        .map(|(&g1, &a3)| {
+                            let a = linearisation(g.alpha1(), g.alpha2(), a3, g1, g.gamma2());
+                            -hurwitz_abscissa(&a, g.alpha1(), g.alpha2(), a3, g1, g.gamma2())
+                        })
+                        .fold(f64::INFINITY, f64::min);
+                    // NaN (not Hurwitz) is skipped too.
+                    if bound.is_nan() || bound <= b.sigma {
+                        continue;
+                    }
+                }
                 let Ok(certificates) = g
                     .gamma1()
                     .iter()
@@ -452,4 +479,84 @@ pub fn design_max_decay(
              gamma1_i^2 zeta^2 / 4 (gamma1_max with one shared alpha3)"
         )
     })
+}
+
+/// The designer's default mode with the certificate required: [`satrise_core::design_gains`]
+/// (which already makes every joint's linearisation Hurwitz, or fails naming the joint), kept
+/// when every joint has a certificate; otherwise the [`design_max_decay`] choice for the same
+/// spec (the gains the caller fixed are kept), with [`DefaultCertifiedDesign::replaced`]
+/// saying why the default choice was replaced.
+#[derive(Debug, Clone)]
+pub struct DefaultCertifiedDesign {
+    /// The gains (Hurwitz, (25)-(26), a certificate on every joint) and their certificates.
+    pub certified: CertifiedDesign,
+    /// `None` when the default choice had a certificate on every joint; otherwise why it was
+    /// replaced by the max-decay choice (the joint and the [`CertificateError`]).
+    pub replaced: Option<String>,
+}
+
+/// [`satrise_core::design_gains`], then a certificate on every joint: the designer's default
+/// mode when the `sdp` feature is on (`satrise gains`, Python's `design_gains`), so that it
+/// never returns gains without a certificate (issue #14's acceptance, tested on every
+/// shipped scenario).
+///
+/// # Errors
+/// The designer's [`satrise_core::GainError`] (as text), or, when neither the default choice
+/// nor the max-decay search has a certificate on every joint, a message naming the default
+/// choice's joint without one, why, and the search's message.
+///
+/// # Example
+/// ```
+/// use nalgebra::DVector;
+/// use satrise_core::{Bounds, DesignSpec};
+/// use satrise_sim::certificate::design_certified;
+/// let spec = DesignSpec::new(Bounds { m_lower: 0.1, zeta_nd1: 5.0, zeta_nd2: 20.0 });
+/// let d = design_certified(&DVector::from_vec(vec![30.0, 8.0]), &spec).unwrap();
+/// assert_eq!(d.certified.certificates.len(), 2);
+/// assert!(d.certified.sigma > 0.0);
+/// ```
+pub fn design_certified(
+    gamma1: &nalgebra::DVector<f64>,
+    spec: &satrise_core::DesignSpec<f64>,
+) -> Result<DefaultCertifiedDesign, String> {
+    let design = satrise_core::design_gains(gamma1.clone(), spec).map_err(|e| e.to_string())?;
+    let missing = certify_gains(&design.gains)
+        .into_iter()
+        .enumerate()
+        .try_fold(vec![], |mut acc, (i, c)| match c {
+            Ok(c) => {
+                acc.push(c);
+                Ok(acc)
+            }
+            Err(e) => Err(format!("joint {i}: {e}")),
+        });
+    let why = match missing {
+        Ok(certificates) => {
+            let sigma = certificates
+                .iter()
+                .map(|c| c.sigma)
+                .fold(f64::INFINITY, f64::min);
+            return Ok(DefaultCertifiedDesign {
+                certified: CertifiedDesign {
+                    design,
+                    certificates,
+                    sigma,
+                },
+                replaced: None,
+            });
+        }
+        Err(why) => why,
+    };
+    match design_max_decay(gamma1, spec) {
+        Ok(certified) => Ok(DefaultCertifiedDesign {
+            certified,
+            replaced: Some(format!(
+                "the default choice has no certificate on {why}; gains of the max-decay search \
+                 instead"
+            )),
+        }),
+        Err(e) => Err(format!(
+            "the designer's gains have no certificate on {why}, and {e}"
+        )),
+    }
 }

@@ -7,7 +7,7 @@ use std::sync::atomic::AtomicBool;
 
 use clap::{Args, Parser, Subcommand};
 use nalgebra::{DVector, Dyn};
-use satrise_core::{Bounds, ConditionReport, DesignSpec, Gains, check_conditions, design_gains};
+use satrise_core::{Bounds, ConditionReport, DesignSpec, Gains, check_conditions};
 
 use crate::npy::NpySink;
 use crate::plant::Plant as _;
@@ -832,7 +832,9 @@ pub fn conditions_table(c: &ConditionReport<f64>, zeta: f64) -> String {
         if h.holds() {
             ""
         } else {
-            " (the loop is not locally asymptotically stable, whatever (25)-(26) say)"
+            "\n    (of the linearisation with beta sgn(e2) dropped: not asymptotically stable, \
+             whatever (25)-(26) say;\n     tracking seen in a run comes from the sampled \
+             beta sgn(e2) term's limit cycle;\n     `satrise gains` designs gains that pass)"
         }
     );
     if !c.uniform_gamma1 {
@@ -1028,7 +1030,7 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
     let d = if a.max_decay {
         max_decay_design(&gamma1, &spec, out)?
     } else {
-        design_gains(gamma1, &spec).map_err(|e| e.to_string())?
+        default_design(&gamma1, &spec, out)?
     };
     let g = &d.gains;
     let _ = writeln!(
@@ -1107,6 +1109,32 @@ fn max_decay_design(
         c.sigma
     );
     Ok(c.design)
+}
+
+/// `gains` without `--max-decay`: with the `sdp` feature, only gains with a certificate on
+/// every joint (`satrise_sim::certificate::design_certified`, which falls back to the
+/// max-decay choice and says so).
+#[cfg(feature = "sdp")]
+fn default_design(
+    gamma1: &DVector<f64>,
+    spec: &DesignSpec<f64>,
+    out: &mut dyn Write,
+) -> Result<satrise_core::Design<f64, Dyn>, String> {
+    let d = crate::certificate::design_certified(gamma1, spec)?;
+    if let Some(why) = &d.replaced {
+        let _ = writeln!(out, "{why}");
+    }
+    Ok(d.certified.design)
+}
+
+/// Without the `sdp` feature: the designer's gains (Hurwitz on every joint), uncertified.
+#[cfg(not(feature = "sdp"))]
+fn default_design(
+    gamma1: &DVector<f64>,
+    spec: &DesignSpec<f64>,
+    _: &mut dyn Write,
+) -> Result<satrise_core::Design<f64, Dyn>, String> {
+    satrise_core::design_gains(gamma1.clone(), spec).map_err(|e| e.to_string())
 }
 
 /// Without the `sdp` feature there is no certificate to maximise.
