@@ -243,6 +243,11 @@ fn hurwitz_abscissa(
     if !hurwitz_check(0, alpha1, alpha2, alpha3, gamma1, gamma2).holds() {
         return f64::NAN;
     }
+    schur_abscissa(a)
+}
+
+/// `max Re(eig a)` by a Schur decomposition of at most 10,000 sweeps, `NaN` if it fails.
+fn schur_abscissa(a: &Matrix4<f64>) -> f64 {
     nalgebra::linalg::Schur::try_new(*a, f64::EPSILON, 10_000).map_or(f64::NAN, |schur| {
         schur
             .complex_eigenvalues()
@@ -292,7 +297,8 @@ pub fn certify(
     let a = linearisation(alpha1, alpha2, alpha3, gamma1, gamma2);
     let abscissa = hurwitz_abscissa(&a, alpha1, alpha2, alpha3, gamma1, gamma2);
     if abscissa.is_nan() || abscissa >= 0.0 {
-        return Err(CertificateError::NotHurwitz(abscissa));
+        // The eigenvalues for the message (the Routh-Hurwitz test decided).
+        return Err(CertificateError::NotHurwitz(schur_abscissa(&a)));
     }
     // Solve for X^ = T X T in the balanced coordinates z = T z^ (the structure is kept by a
     // diagonal T > 0), then map back.
