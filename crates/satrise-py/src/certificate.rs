@@ -116,3 +116,165 @@ fn joints<'py>(
 pub fn has_sdp() -> bool {
     cfg!(feature = "sdp")
 }
+
+/// The saturated RISE gains of a scenario and the extreme inertias of its plant, as `certify`
+/// reads them; `ScenarioError` for a scenario without such a controller or whose `M(q)`
+/// cannot be sampled.
+fn scenario_gains(
+    py: Python<'_>,
+    scenario: Option<&Bound<'_, PyAny>>,
+    overrides: Option<&Bound<'_, pyo3::types::PyDict>>,
+) -> PyResult<(
+    satrise_core::Gains<f64, nalgebra::Dyn>,
+    satrise_sim::inertia_range::InertiaRange,
+)> {
+    let mut src = crate::scenario::source(py, scenario)?;
+    src.apply(py, overrides)?;
+    let built = src.build(py)?;
+    let Some(c) = built.controller.satrise() else {
+        return Err(errors::new_err(
+            py,
+            Kind::Scenario,
+            "controller: certify needs the saturated RISE controller (controller.kind = \
+             \"satrise\" with law \"derived\" or \"as_printed\")",
+        ));
+    };
+    let gains = c.gains().clone();
+    let range =
+        satrise_sim::inertia_range::scenario_inertia_range(&built, 2000, 1).ok_or_else(|| {
+            errors::new_err(
+                py,
+                Kind::Scenario,
+                "cannot sample M(q) over the scenario's region (q0 +- 1 rad and the trajectory): \
+                 not finite or not positive definite there",
+            )
+        })?;
+    Ok((gains, range))
+}
+
+/// Per joint of a scenario's saturated RISE controller: the Routh-Hurwitz test of its
+/// linearisation and its Lyapunov certificate `V_c = z'Xz + kappa P` (docs/lyapunov.md), at
+/// the scenario's extreme inertias.
+///
+/// The linearisation of each joint (the ``beta sgn(e2)`` term dropped) and its certificate
+/// ``X`` do not depend on the inertia; ``kappa = 2 X[r,r] / m`` does, and is given at the
+/// smallest and largest ``M(q)_ii`` sampled over the region ``q0 +- 1`` rad and the desired
+/// trajectory ``+- 0.1`` rad (2,000 seeded samples, as ``satrise gains --scenario`` samples
+/// ``m_lower``). For several joints or a configuration-dependent ``M`` the per-joint verdict is
+/// an indication, not a proof.
+///
+/// Parameters
+/// ----------
+/// scenario : str, os.PathLike, dict or None
+///     A scenario file or dict (None: the default scenario), as in :func:`simulate`.
+/// **overrides
+///     Dotted scenario keys, e.g. ``**{"controller.alpha3": [20.0, 2.0]}``.
+///
+/// Returns
+/// -------
+/// dict
+///     ``certified`` (every joint Hurwitz and with a certificate), ``m_lower`` and ``m_upper``
+///     (the extreme eigenvalues of ``M(q)`` sampled) and ``joints``, one dict per joint:
+///     ``joint``, ``gamma1``, ``alpha3``, ``hurwitz`` (bool), ``hurwitz_margin`` (the smallest
+///     ``lhs / rhs - 1`` of the two inequalities, > 0 when it passes), ``inertia`` ((smallest,
+///     largest) ``M(q)_ii``), ``certificate`` (None, or a dict with ``x`` (4x4 array), ``sigma``
+///     (the certified decay rate, 1/s), ``sigma_unstructured``, ``level`` (c*) and ``kappa``
+///     ((at the largest, at the smallest) ``M(q)_ii``)) and ``reason`` (why there is no
+///     certificate, or None).
+///
+/// Raises
+/// ------
+/// ScenarioError
+///     A scenario that cannot be built, a controller that is not saturated RISE, or an
+///     ``M(q)`` that cannot be sampled (the message names the key).
+/// InputError
+///     A scenario of another type.
+/// CertificateError
+///     An extension built without the ``sdp`` feature.
+///
+/// Examples
+/// --------
+/// >>> r = satrise.certify()
+/// >>> [j.get("hurwitz") for j in r.get("joints")]
+/// [True, False]
+#[pyfunction]
+#[pyo3(signature = (scenario=None, **overrides))]
+#[allow(clippy::missing_errors_doc)] // numpydoc: the Raises section
+pub fn certify<'py>(
+    py: Python<'py>,
+    scenario: Option<&Bound<'py, PyAny>>,
+    overrides: Option<&Bound<'py, pyo3::types::PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (gains, range) = scenario_gains(py, scenario, overrides)?;
+    certify_joints(py, &gains, &range)
+}
+
+#[cfg(feature = "sdp")]
+fn certify_joints<'py>(
+    py: Python<'py>,
+    g: &satrise_core::Gains<f64, nalgebra::Dyn>,
+    range: &satrise_sim::inertia_range::InertiaRange,
+) -> PyResult<Bound<'py, PyAny>> {
+    use pyo3::types::PyDict;
+    use satrise_core::hurwitz_check;
+    use satrise_sim::certificate::certify as certify_joint;
+    use satrise_sim::sublevel::{JointGains, certified_level};
+    let joints = PyList::empty(py);
+    let mut all = true;
+    for (i, (&g1, &a3)) in g.gamma1().iter().zip(g.alpha3().iter()).enumerate() {
+        let h = hurwitz_check(i, g.alpha1(), g.alpha2(), a3, g1, g.gamma2());
+        let m = (
+            range.diag_min.get(i).copied().unwrap_or(f64::NAN),
+            range.diag_max.get(i).copied().unwrap_or(f64::NAN),
+        );
+        let d = PyDict::new(py);
+        d.set_item("joint", i)?;
+        d.set_item("gamma1", g1)?;
+        d.set_item("alpha3", a3)?;
+        d.set_item("hurwitz", h.holds())?;
+        d.set_item("hurwitz_margin", h.relative_margin())?;
+        d.set_item("inertia", m)?;
+        match certify_joint(g.alpha1(), g.alpha2(), a3, g1, g.gamma2()) {
+            Ok(c) => {
+                let joint = JointGains {
+                    alpha1: g.alpha1(),
+                    alpha2: g.alpha2(),
+                    alpha3: a3,
+                    gamma1: g1,
+                    gamma2: g.gamma2(),
+                };
+                let cd = PyDict::new(py);
+                let x = nalgebra::DMatrix::from_iterator(4, 4, c.x.iter().copied());
+                cd.set_item("x", crate::convert::to_array2(py, &x))?;
+                cd.set_item("sigma", c.sigma)?;
+                cd.set_item("sigma_unstructured", c.sigma_unstructured)?;
+                cd.set_item("level", certified_level(&c.x, &joint))?;
+                cd.set_item("kappa", (c.kappa(m.1), c.kappa(m.0)))?;
+                d.set_item("certificate", cd)?;
+                d.set_item("reason", py.None())?;
+                all &= h.holds();
+            }
+            Err(e) => {
+                d.set_item("certificate", py.None())?;
+                d.set_item("reason", e.to_string())?;
+                all = false;
+            }
+        }
+        joints.append(d)?;
+    }
+    let out = PyDict::new(py);
+    out.set_item("certified", all)?;
+    out.set_item("m_lower", range.eig_min)?;
+    out.set_item("m_upper", range.eig_max)?;
+    out.set_item("joints", joints)?;
+    Ok(out.into_any())
+}
+
+#[cfg(not(feature = "sdp"))]
+fn certify_joints<'py>(
+    py: Python<'py>,
+    _: &satrise_core::Gains<f64, nalgebra::Dyn>,
+    _: &satrise_sim::inertia_range::InertiaRange,
+) -> PyResult<Bound<'py, PyAny>> {
+    Err(errors::new_err(py, Kind::Certificate, NO_SDP))
+}

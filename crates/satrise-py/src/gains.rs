@@ -581,6 +581,11 @@ impl Design {
 /// max_decay : bool, default False
 ///     Maximise the certified decay rate (the smallest over the joints) of the SDP
 ///     certificate (`satrise gains --max-decay`); needs the ``sdp`` feature.
+/// certified : bool, default False
+///     Require a certificate on every joint: the designer's gains when every joint has one,
+///     else the max-decay choice (what ``satrise gains`` returns when built with ``sdp``);
+///     needs the ``sdp`` feature. Without it the gains satisfy (25)-(26) and Routh-Hurwitz
+///     and may lack a certificate (see `certificate`).
 ///
 /// Returns
 /// -------
@@ -595,8 +600,8 @@ impl Design {
 /// ShapeError
 ///     A bad `gamma1` shape.
 /// CertificateError
-///     ``max_decay`` and no candidate with a certificate on every joint, or an extension
-///     built without the ``sdp`` feature.
+///     ``max_decay`` or ``certified`` and no candidate with a certificate on every joint, or
+///     an extension built without the ``sdp`` feature.
 ///
 /// Examples
 /// --------
@@ -608,11 +613,12 @@ impl Design {
 #[pyo3(
     signature = (
         gamma1, *, m_lower, zeta_nd1, zeta_nd2, zeta=None, margin=None, gamma_a_fraction=None,
-        alpha1=None, alpha2=None, alpha3=None, gamma2=None, beta=None, max_decay=false
+        alpha1=None, alpha2=None, alpha3=None, gamma2=None, beta=None, max_decay=false,
+        certified=false
     ),
     text_signature = "(gamma1, *, m_lower, zeta_nd1, zeta_nd2, zeta=None, margin=1.5, \
                       gamma_a_fraction=0.5, alpha1=None, alpha2=None, alpha3=None, gamma2=None, \
-                      beta=None, max_decay=False)"
+                      beta=None, max_decay=False, certified=False)"
 )]
 #[allow(clippy::too_many_arguments)]
 pub fn design_gains(
@@ -630,6 +636,7 @@ pub fn design_gains(
     gamma2: Option<&Bound<'_, PyAny>>,
     beta: Option<&Bound<'_, PyAny>>,
     max_decay: bool,
+    certified: bool,
 ) -> PyResult<Design> {
     let g1 = if gamma1.is_instance_of::<PyList>() || gamma1.hasattr("__len__")? {
         convert::any_vector(py, gamma1, "gamma1", false)?
@@ -652,6 +659,8 @@ pub fn design_gains(
     let d = satrise_core::design_gains(g1.clone(), &spec).map_err(|e| errors::gain(py, e))?;
     let d = if max_decay {
         max_decay_design(py, &g1, &spec)?
+    } else if certified {
+        certified_design(py, &g1, &spec, d)?
     } else {
         d
     };
@@ -672,6 +681,42 @@ fn max_decay_design(
     satrise_sim::certificate::design_max_decay(g1, spec)
         .map(|c| c.design)
         .map_err(|e| errors::new_err(py, errors::Kind::Certificate, e))
+}
+
+/// `design_gains(..., certified=True)`: the designer's gains when every joint has a
+/// certificate, else the max-decay choice (`satrise_sim::certificate::design_certified`, what
+/// `satrise gains` returns when built with `sdp`).
+#[cfg(feature = "sdp")]
+fn certified_design(
+    py: Python<'_>,
+    g1: &DVector<f64>,
+    spec: &DesignSpec<f64>,
+    d: satrise_core::Design<f64, Dyn>,
+) -> PyResult<satrise_core::Design<f64, Dyn>> {
+    if satrise_sim::certificate::certify_gains(&d.gains)
+        .iter()
+        .all(Result::is_ok)
+    {
+        return Ok(d);
+    }
+    satrise_sim::certificate::design_certified(g1, spec)
+        .map(|c| c.certified.design)
+        .map_err(|e| errors::new_err(py, errors::Kind::Certificate, e))
+}
+
+/// Without the `sdp` feature there is no certificate to require.
+#[cfg(not(feature = "sdp"))]
+fn certified_design(
+    py: Python<'_>,
+    _: &DVector<f64>,
+    _: &DesignSpec<f64>,
+    _: satrise_core::Design<f64, Dyn>,
+) -> PyResult<satrise_core::Design<f64, Dyn>> {
+    Err(errors::new_err(
+        py,
+        errors::Kind::Certificate,
+        crate::certificate::NO_SDP,
+    ))
 }
 
 /// Without the `sdp` feature there is no certificate to maximise.

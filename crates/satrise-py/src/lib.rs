@@ -56,5 +56,6 @@ fn _satrise(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(robustness::robustness, m)?)?;
     m.add_function(wrap_pyfunction!(certificate::certificate, m)?)?;
     m.add_function(wrap_pyfunction!(certificate::has_sdp, m)?)?;
+    m.add_function(wrap_pyfunction!(certificate::certify, m)?)?;
     Ok(())
 }

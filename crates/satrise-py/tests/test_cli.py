@@ -39,7 +39,8 @@ def test_gains_subcommand_matches_binding() -> None:
     assert code == 0, err
     p = run("gains", "--gamma1", "30,8", "--m-lower", "0.1", "--zeta-nd1", "10", "--zeta-nd2", "50")
     assert p.returncode == 0 and p.stdout == out
-    d = satrise.design_gains([30.0, 8.0], m_lower=0.1, zeta_nd1=10.0, zeta_nd2=50.0)
+    # Built with sdp, `satrise gains` requires a certificate (design_gains(certified=True)).
+    d = satrise.design_gains([30.0, 8.0], m_lower=0.1, zeta_nd1=10.0, zeta_nd2=50.0, certified=satrise.has_sdp())
     assert f"{d.gains.alpha3[0]:.4}"[:4] in out  # alpha3 per joint: an array here
 
 

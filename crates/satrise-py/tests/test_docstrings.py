@@ -24,6 +24,8 @@ DOCUMENTED: list[Any] = [
     satrise.lyapunov_origin_rate,
     satrise.Controller.update,
     satrise.Controller.update_into,
+    # Its example needs the SDP solver.
+    *([satrise.certify] if satrise.has_sdp() else []),
 ]
 
 

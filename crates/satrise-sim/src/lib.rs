@@ -36,6 +36,7 @@ pub mod disturbance;
 mod engine;
 pub mod external;
 pub mod forward_failure;
+pub mod inertia_range;
 pub mod integrator;
 pub mod linalg;
 pub mod log;

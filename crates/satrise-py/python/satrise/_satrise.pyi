@@ -47,6 +47,7 @@ __all__ = [
     "robustness",
     "certificate",
     "has_sdp",
+    "certify",
 ]
 __version__: str
 
@@ -175,6 +176,7 @@ def design_gains(
     gamma2: Optional[float] = None,
     beta: Optional[float] = None,
     max_decay: bool = False,
+    certified: bool = False,
 ) -> Design: ...
 def certificate(
     gains: Gains,
@@ -182,6 +184,7 @@ def certificate(
     inertia: Optional[Union[float, _ArrayLike]] = None,
 ) -> list[dict[str, Any]]: ...
 def has_sdp() -> bool: ...
+def certify(scenario: _Scenario = None, **overrides: Any) -> dict[str, Any]: ...
 @final
 class Controller:
     def __new__(cls, gains: Gains, law: str = "derived") -> "Controller": ...
