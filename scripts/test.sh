@@ -34,8 +34,11 @@ echo "== cargo test --benches (every criterion bench runs once, so benches canno
 cargo test --benches --workspace --features satrise-sim/sdp
 
 if [ -d "$root/crates/satrise-py" ]; then
-    echo "== python: build the package into $venv and run pytest"
-    "$py" -m pip install --quiet "$root/crates/satrise-py"
+    echo "== python: build the package with the sdp feature into $venv and run pytest"
+    # With `sdp` (Clarabel, the system OpenBLAS installed above) the certificate's pytest cases
+    # run instead of being skipped; the plain wheel (`pip install ./crates/satrise-py`) has none.
+    MATURIN_PEP517_ARGS="--features sdp" "$py" -m pip install --quiet "$root/crates/satrise-py"
+    "$py" -c "import satrise, sys; sys.exit(0 if satrise.has_sdp() else 'the extension was built without sdp')"
     (cd "$root/crates/satrise-py" && "$py" -m pytest -q tests)
 fi
 echo "== all tests passed"
