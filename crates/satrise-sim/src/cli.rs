@@ -127,6 +127,7 @@ pub enum LogFormat {
 /// that the checks below reject them by name instead of clap calling them flags.
 #[derive(Debug, Args)]
 #[command(allow_negative_numbers = true)]
+#[allow(clippy::struct_excessive_bools)] // clap flags: each is one independent switch
 pub struct GainsArgs {
     /// Estimate m_lower, zeta_Nd1 and zeta_Nd2 from this scenario's plant, trajectory and
     /// disturbance (m_lower over q0 +- 1 rad and the trajectory's range), and take gamma1
@@ -178,6 +179,10 @@ pub struct GainsArgs {
     /// a search over zeta, alpha1 and alpha2 (those not given).
     #[arg(long)]
     pub max_decay: bool,
+    /// Return the core designer's gains (Routh-Hurwitz on every joint) without requiring a
+    /// certificate (with the `sdp` feature the default mode requires one).
+    #[arg(long, conflicts_with = "max_decay")]
+    pub no_certificate: bool,
     /// Designer margin (> 1).
     #[arg(long, default_value_t = 1.5)]
     pub margin: f64,
@@ -1029,6 +1034,8 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
     };
     let d = if a.max_decay {
         max_decay_design(&gamma1, &spec, out)?
+    } else if a.no_certificate {
+        satrise_core::design_gains(gamma1.clone(), &spec).map_err(|e| e.to_string())?
     } else {
         default_design(&gamma1, &spec, out)?
     };

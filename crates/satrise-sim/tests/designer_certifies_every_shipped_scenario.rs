@@ -131,6 +131,19 @@ fn gains_cli_certifies_both_joints_of_the_default_scenario() {
     }
     assert!(out.contains("Hurwitz: yes"), "{out}");
     println!("{out}");
+    // --no-certificate: the core designer's gains, Hurwitz, joint 1 without a certificate.
+    let mut out = Vec::new();
+    let args = ["gains", "--scenario", path, "--no-certificate"].map(String::from);
+    assert_eq!(
+        satrise_sim::cli::main_with(args, &mut out, &mut Vec::new()),
+        0
+    );
+    let out = String::from_utf8(out).unwrap();
+    assert!(
+        out.contains("alpha1 = 2\n") && out.contains("Hurwitz: yes"),
+        "{out}"
+    );
+    assert!(out.contains("  joint 1: no RISE-type certificate"), "{out}");
 }
 
 #[cfg(feature = "sdp")]

@@ -100,6 +100,9 @@ fn gains_from_cli(dir: &std::path::Path, text: &str) -> String {
             "--scenario".into(),
             path.display().to_string(),
             "--effort-limits".into(),
+            // The core designer's gains (with the sdp feature `satrise gains` returns certified
+            // ones by default, which track this arm too slowly for the 1e-3 rad tolerance).
+            "--no-certificate".into(),
         ],
         &mut out,
         &mut err,
