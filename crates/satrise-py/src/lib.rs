@@ -58,5 +58,6 @@ fn _satrise(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(robustness::robustness_report, m)?)?;
     m.add_function(wrap_pyfunction!(certificate::certificate, m)?)?;
     m.add_function(wrap_pyfunction!(certificate::has_sdp, m)?)?;
+    m.add_function(wrap_pyfunction!(certificate::certify, m)?)?;
     Ok(())
 }

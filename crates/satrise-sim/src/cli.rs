@@ -7,7 +7,7 @@ use std::sync::atomic::AtomicBool;
 
 use clap::{Args, Parser, Subcommand};
 use nalgebra::{DVector, Dyn};
-use satrise_core::{Bounds, ConditionReport, DesignSpec, Gains, check_conditions, design_gains};
+use satrise_core::{Bounds, ConditionReport, DesignSpec, Gains, check_conditions};
 
 use crate::npy::NpySink;
 use crate::plant::Plant as _;
@@ -128,6 +128,7 @@ pub enum LogFormat {
 /// that the checks below reject them by name instead of clap calling them flags.
 #[derive(Debug, Args)]
 #[command(allow_negative_numbers = true)]
+#[allow(clippy::struct_excessive_bools)] // clap flags: each is one independent switch
 pub struct GainsArgs {
     /// Estimate m_lower, zeta_Nd1 and zeta_Nd2 from this scenario's plant, trajectory and
     /// disturbance (m_lower over q0 +- 1 rad and the trajectory's range), and take gamma1
@@ -179,6 +180,10 @@ pub struct GainsArgs {
     /// a search over zeta, alpha1 and alpha2 (those not given).
     #[arg(long)]
     pub max_decay: bool,
+    /// Return the core designer's gains (Routh-Hurwitz on every joint) without requiring a
+    /// certificate (with the `sdp` feature the default mode requires one).
+    #[arg(long, conflicts_with = "max_decay")]
+    pub no_certificate: bool,
     /// Designer margin (> 1).
     #[arg(long, default_value_t = 1.5)]
     pub margin: f64,
@@ -860,7 +865,9 @@ pub fn conditions_table(c: &ConditionReport<f64>, zeta: f64) -> String {
         if h.holds() {
             ""
         } else {
-            " (the loop is not locally asymptotically stable, whatever (25)-(26) say)"
+            "\n    (of the linearisation with beta sgn(e2) dropped: not asymptotically stable, \
+             whatever (25)-(26) say;\n     tracking seen in a run comes from the sampled \
+             beta sgn(e2) term's limit cycle;\n     `satrise gains` designs gains that pass)"
         }
     );
     if !c.uniform_gamma1 {
@@ -1055,8 +1062,10 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
     };
     let d = if a.max_decay {
         max_decay_design(&gamma1, &spec, out)?
+    } else if a.no_certificate {
+        satrise_core::design_gains(gamma1.clone(), &spec).map_err(|e| e.to_string())?
     } else {
-        design_gains(gamma1, &spec).map_err(|e| e.to_string())?
+        default_design(&gamma1, &spec, out)?
     };
     let g = &d.gains;
     let _ = writeln!(
@@ -1135,6 +1144,32 @@ fn max_decay_design(
         c.sigma
     );
     Ok(c.design)
+}
+
+/// `gains` without `--max-decay`: with the `sdp` feature, only gains with a certificate on
+/// every joint (`satrise_sim::certificate::design_certified`, which falls back to the
+/// max-decay choice and says so).
+#[cfg(feature = "sdp")]
+fn default_design(
+    gamma1: &DVector<f64>,
+    spec: &DesignSpec<f64>,
+    out: &mut dyn Write,
+) -> Result<satrise_core::Design<f64, Dyn>, String> {
+    let d = crate::certificate::design_certified(gamma1, spec)?;
+    if let Some(why) = &d.replaced {
+        let _ = writeln!(out, "{why}");
+    }
+    Ok(d.certified.design)
+}
+
+/// Without the `sdp` feature: the designer's gains (Hurwitz on every joint), uncertified.
+#[cfg(not(feature = "sdp"))]
+fn default_design(
+    gamma1: &DVector<f64>,
+    spec: &DesignSpec<f64>,
+    _: &mut dyn Write,
+) -> Result<satrise_core::Design<f64, Dyn>, String> {
+    satrise_core::design_gains(gamma1.clone(), spec).map_err(|e| e.to_string())
 }
 
 /// Without the `sdp` feature there is no certificate to maximise.

@@ -48,6 +48,7 @@ __all__ = [
     "robustness_report",
     "certificate",
     "has_sdp",
+    "certify",
 ]
 __version__: str
 
@@ -176,6 +177,7 @@ def design_gains(
     gamma2: Optional[float] = None,
     beta: Optional[float] = None,
     max_decay: bool = False,
+    certified: bool = False,
 ) -> Design: ...
 def certificate(
     gains: Gains,
@@ -183,6 +185,7 @@ def certificate(
     inertia: Optional[Union[float, _ArrayLike]] = None,
 ) -> list[dict[str, Any]]: ...
 def has_sdp() -> bool: ...
+def certify(scenario: _Scenario = None, **overrides: Any) -> dict[str, Any]: ...
 @final
 class Controller:
     def __new__(cls, gains: Gains, law: str = "derived") -> "Controller": ...
