@@ -207,9 +207,11 @@ where
             rhs: T::zero(),
         },
         a3_check,
+        // (25) per joint, `gamma2_i > 1/zeta^2` (docs/reproduction.md, "A per-joint
+        // gamma2"): the smallest gamma2 binds.
         Check {
             condition: Condition::Gamma2,
-            lhs: gains.gamma2(),
+            lhs: gains.gamma2_min(),
             rhs: T::one() / z2,
         },
         beta_check,
@@ -218,7 +220,7 @@ where
     let lambda = (gains.alpha1() - half)
         .min(two * gains.alpha2() + gains.alpha3_min())
         .min(a3_check.margin())
-        .min(gains.gamma2() - T::one() / z2)
+        .min(gains.gamma2_min() - T::one() / z2)
         .min(gamma_a);
     Ok(ConditionReport {
         checks,
@@ -237,20 +239,22 @@ fn worst_hurwitz<T: RealField + Copy, D: Dim>(gains: &Gains<T, D>) -> HurwitzChe
 where
     DefaultAllocator: Allocator<D>,
 {
-    let test = |joint, a3, g1| {
-        hurwitz_check(
-            joint,
-            gains.alpha1(),
-            gains.alpha2(),
-            a3,
-            g1,
-            gains.gamma2(),
-        )
-    };
-    let mut worst = test(0, gains.alpha3_min(), gains.gamma1_min());
+    let test = |joint, a3, g1, g2| hurwitz_check(joint, gains.alpha1(), gains.alpha2(), a3, g1, g2);
+    let mut worst = test(
+        0,
+        gains.alpha3_min(),
+        gains.gamma1_min(),
+        gains.gamma2_min(),
+    );
     let mut first = true;
-    for (joint, (&a3, &g1)) in gains.alpha3().iter().zip(gains.gamma1().iter()).enumerate() {
-        let h = test(joint, a3, g1);
+    for (joint, ((&a3, &g1), &g2)) in gains
+        .alpha3()
+        .iter()
+        .zip(gains.gamma1().iter())
+        .zip(gains.gamma2().iter())
+        .enumerate()
+    {
+        let h = test(joint, a3, g1, g2);
         if first || h.relative_margin() < worst.relative_margin() {
             worst = h;
             first = false;

@@ -23,7 +23,9 @@ where
     /// conditions"): the scalar constructors broadcast one value.
     alpha3: OVector<T, D>,
     gamma1: OVector<T, D>,
-    gamma2: T,
+    /// One gamma2 per joint (`G2 = diag(gamma2_i)` in (9); docs/reproduction.md, "A per-joint
+    /// gamma2"): the scalar constructors broadcast one value.
+    gamma2: OVector<T, D>,
     beta: T,
 }
 
@@ -101,6 +103,8 @@ where
         let beta = check_gain(beta, Param::Beta)?;
         let alpha3 =
             OVector::<T, D>::from_element_generic(gamma1.shape_generic().0, Const::<1>, alpha3);
+        let gamma2 =
+            OVector::<T, D>::from_element_generic(gamma1.shape_generic().0, Const::<1>, gamma2);
         Ok(Self {
             alpha1,
             alpha2,
@@ -176,9 +180,43 @@ where
     pub fn gamma1(&self) -> &OVector<T, D> {
         &self.gamma1
     }
-    /// gamma2 (9).
-    pub fn gamma2(&self) -> T {
+    /// gamma2 (9), one per joint (all equal when built from one number).
+    pub fn gamma2(&self) -> &OVector<T, D> {
+        &self.gamma2
+    }
+    /// Smallest entry of gamma2 (the joint that binds `gamma2_i > 1/zeta^2` (25)).
+    pub fn gamma2_min(&self) -> T {
         self.gamma2
+            .iter()
+            .copied()
+            .fold(T::max_value().unwrap_or(T::one()), T::min)
+    }
+    /// Largest entry of gamma2.
+    pub fn gamma2_max(&self) -> T {
+        self.gamma2.iter().copied().fold(T::zero(), T::max)
+    }
+
+    /// The same gains with one gamma2 per joint, `G2 = diag(gamma2_i)` in (9), and `M G2 e2`
+    /// in the law's `h` (docs/reproduction.md, "A per-joint gamma2").
+    ///
+    /// # Errors
+    /// [`GainError::DimensionMismatch`] naming gamma2 when `gamma2` does not have one entry per
+    /// joint; [`GainError::NonFinite`] or [`GainError::OutOfRange`] naming gamma2 for an entry
+    /// that is not finite and `> 0`.
+    ///
+    /// # Example
+    /// ```
+    /// use satrise_core::{Gains, nalgebra::{DVector, Vector2}};
+    /// let g = Gains::new(2.0, 1.0, 20.0, Vector2::new(40.0, 10.0), 20.0, 1.0).unwrap();
+    /// let g = g.with_gamma2(Vector2::new(20.0, 15.0)).unwrap();
+    /// assert_eq!(g.gamma2()[1], 15.0);
+    /// assert_eq!(g.gamma2_min(), 15.0);
+    /// let d = Gains::new(2.0, 1.0, 20.0, DVector::from_vec(vec![40.0, 10.0]), 20.0, 1.0).unwrap();
+    /// assert!(d.with_gamma2(DVector::from_vec(vec![1.0])).is_err());
+    /// ```
+    pub fn with_gamma2(self, gamma2: OVector<T, D>) -> Result<Self, GainError> {
+        check_gains(&gamma2, self.gamma1.len(), Param::Gamma2)?;
+        Ok(Self { gamma2, ..self })
     }
     /// beta (15).
     pub fn beta(&self) -> T {

@@ -308,8 +308,10 @@ where
     // weighted by G1 before M and unweighted after. Printed: x = a2 Tanh(e2) + (a3 + g2) e2.
     // alpha3 is per joint, `M A3 e2` with `A3 = diag(alpha3_i)` in (15) (docs/lyapunov.md,
     // "Per-joint conditions"); one alpha3 broadcast gives the paper's `M a3 e2` exactly.
+    // gamma2 likewise, `M G2 e2` with `G2 = diag(gamma2_i)` from (9) (docs/reproduction.md,
+    // "A per-joint gamma2"); the printed law's `g2 M e2` is read as `M G2 e2`.
     let derived = law == Law::Derived;
-    for (((((x, &t2), &e2), &t1), &g), &a3) in out
+    for ((((((x, &t2), &e2), &t1), &g), &a3), &g2) in out
         .scratch
         .iter_mut()
         .zip(out.tanh_e2.iter())
@@ -317,6 +319,7 @@ where
         .zip(out.tanh_e1.iter())
         .zip(g1.iter())
         .zip(a3.iter())
+        .zip(g2.iter())
     {
         let base = a2 * t2 + (a3 + g2) * e2;
         *x = if derived {
@@ -359,14 +362,15 @@ where
     if !all_finite(&out.h) {
         return Err(Error::Overflow { signal: Signal::H });
     }
-    // (9) in s = Tanh(ef): s' = -G1 e2 + Tanh(e1) - g2 s.
-    for ((((sd, &e2), &t1), &s), &g) in out
+    // (9) in s = Tanh(ef): s' = -G1 e2 + Tanh(e1) - G2 s.
+    for (((((sd, &e2), &t1), &s), &g), &g2) in out
         .s_dot
         .iter_mut()
         .zip(out.e2.iter())
         .zip(out.tanh_e1.iter())
         .zip(state.s.iter())
         .zip(g1.iter())
+        .zip(g2.iter())
     {
         *sd = -(g * e2) + t1 - g2 * clamp_unit(s);
     }

@@ -70,7 +70,7 @@ proptest! {
         prop_assert!(d.report.all_hold_and_hurwitz(), "{:?}", d.report);
         let g = &d.gains;
         for (i, (&g1, &a3)) in gamma1.iter().zip(g.alpha3().iter()).enumerate() {
-            prop_assert!(hurwitz_check(i, g.alpha1(), g.alpha2(), a3, g1, g.gamma2()).holds());
+            prop_assert!(hurwitz_check(i, g.alpha1(), g.alpha2(), a3, g1, g.gamma2_max()).holds());
         }
     }
 }

@@ -109,7 +109,7 @@ fn designer_satisfies_every_condition_with_the_margin() {
     assert_eq!(d.gains.gamma1(), &limits);
     // zeta = sqrt(2 / g_max) balances alpha3 and gamma2 near margin * g_max / 2.
     assert!((d.zeta - (2.0_f64 / 80.0).sqrt()).abs() < 1e-12);
-    assert!((d.gains.gamma2() - 1.5 * 40.0).abs() < 1e-9);
+    assert!((d.gains.gamma2_max() - 1.5 * 40.0).abs() < 1e-9);
     // alpha3 per joint: the heaviest joint's is margin * (1/2 + g_max / 2).
     assert!((d.gains.alpha3()[0] - 1.5 * (0.5 + 40.0)).abs() < 1e-9);
     // Each joint's alpha3 is at least (25) with the margin for its own gamma1 (raised above

@@ -165,7 +165,7 @@ fn the_designer_chooses_alpha3_per_joint() {
                 g.alpha2(),
                 g.alpha3()[i],
                 g.gamma1()[i],
-                g.gamma2()
+                g.gamma2()[i]
             )
             .holds()
         );
@@ -191,5 +191,5 @@ fn a_free_per_joint_alpha3_takes_the_routh_hurwitz_raise_not_alpha2() {
         a3 > 2.0 * from_25,
         "raised for Routh-Hurwitz: {a3} vs {from_25}"
     );
-    assert!(hurwitz_check(1, 2.0, 1.0, a3, 8.0, d.gains.gamma2()).relative_margin() > 0.0);
+    assert!(hurwitz_check(1, 2.0, 1.0, a3, 8.0, d.gains.gamma2_max()).relative_margin() > 0.0);
 }

@@ -233,7 +233,8 @@ fn c_gains<T: Real, const N: usize>(g: &Gains<T, Const<N>>) -> T::CGains {
         // (`per_joint_alpha3 = false` in `design`), so every entry equals this one.
         [g.alpha1(), g.alpha2(), g.alpha3_max()],
         gamma1,
-        g.gamma2(),
+        // One gamma2 likewise: the ABI's gains are built from one number (broadcast).
+        g.gamma2_max(),
         g.beta(),
     )
 }

@@ -403,7 +403,7 @@ fn designer_equals_the_rust_designer_and_reports_infeasible_specs() {
             d.gains.alpha1(),
             d.gains.alpha2(),
             d.gains.alpha3()[0],
-            d.gains.gamma2(),
+            d.gains.gamma2_max(),
             d.gains.beta(),
             d.zeta
         ]

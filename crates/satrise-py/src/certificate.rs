@@ -84,7 +84,7 @@ fn joints<'py>(
             alpha2: g.alpha2(),
             alpha3: g.alpha3().get(i).copied().unwrap_or(f64::NAN),
             gamma1: g.gamma1().get(i).copied().unwrap_or(f64::NAN),
-            gamma2: g.gamma2(),
+            gamma2: g.gamma2().get(i).copied().unwrap_or(f64::NAN),
         };
         let d = PyDict::new(py);
         let x = nalgebra::DMatrix::from_iterator(4, 4, c.x.iter().copied());

@@ -57,10 +57,11 @@ where
             gains.alpha2(),
             gains.alpha3_min(),
             vector(gains.gamma1()),
-            gains.gamma2(),
+            gains.gamma2_min(),
             gains.beta(),
         )?
-        .with_alpha3(vector(gains.alpha3()))?;
+        .with_alpha3(vector(gains.alpha3()))?
+        .with_gamma2(vector(gains.gamma2()))?;
         let zero = OVector::<f64, D>::zeros_generic(d, nalgebra::U1);
         let zeros = OMatrix::<f64, D, D>::zeros_generic(d, d);
         Ok(Self {

@@ -81,8 +81,9 @@ fn gamma1_vector(
 impl Gains {
     /// Gains with one torque bound per joint (`gamma1` a sequence), or one bound for `dof`
     /// joints (`gamma1` a number). `alpha3` is one number or one per joint (`A3 =
-    /// diag(alpha3_i)` in (8)). Raises `GainError` for a NaN, infinite, zero or negative
-    /// gain, `ShapeError` for a bad `gamma1` or `alpha3` shape.
+    /// diag(alpha3_i)` in (8)), and so is `gamma2` (`G2 = diag(gamma2_i)` in (9)). Raises
+    /// `GainError` for a NaN, infinite, zero or negative gain, `ShapeError` for a bad
+    /// `gamma1`, `alpha3` or `gamma2` shape.
     #[new]
     #[pyo3(signature = (alpha1, alpha2, alpha3, gamma1, gamma2, beta, *, dof=None))]
     #[allow(clippy::too_many_arguments)]
@@ -106,19 +107,27 @@ impl Gains {
         } else {
             None
         };
-        let (gamma2, beta) = (
-            convert::real(gamma2, "gamma2")?,
-            convert::real(beta, "beta")?,
-        );
+        let gamma2_one = if gamma2.extract::<f64>().is_ok() {
+            Some(convert::real(gamma2, "gamma2")?)
+        } else {
+            None
+        };
+        let beta = convert::real(beta, "beta")?;
         let dof = dof_arg(py, dof)?;
         let g1 = gamma1_vector(py, gamma1, dof)?;
         let alpha3 = match alpha3_one {
             Some(x) => DVector::from_element(g1.len(), x),
             None => convert::vector(py, alpha3, "alpha3", g1.len(), false)?,
         };
+        let gamma2 = match gamma2_one {
+            Some(x) => DVector::from_element(g1.len(), x),
+            None => convert::vector(py, gamma2, "gamma2", g1.len(), false)?,
+        };
         let first = alpha3.iter().copied().fold(f64::INFINITY, f64::min);
-        CoreGains::new(alpha1, alpha2, first, g1, gamma2, beta)
+        let first_g2 = gamma2.iter().copied().fold(f64::INFINITY, f64::min);
+        CoreGains::new(alpha1, alpha2, first, g1, first_g2, beta)
             .and_then(|g| g.with_alpha3(alpha3))
+            .and_then(|g| g.with_gamma2(gamma2))
             .map(|inner| Self { inner })
             .map_err(|e| errors::gain(py, e))
     }
@@ -150,10 +159,17 @@ impl Gains {
     fn gamma1<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         convert::to_array1(py, self.inner.gamma1())
     }
-    /// gamma2 (1/s), eq. (9).
+    /// gamma2 (1/s), eq. (9): a float when every joint has the same, else one per joint (a
+    /// NumPy array).
     #[getter]
-    fn gamma2(&self) -> f64 {
-        self.inner.gamma2()
+    #[allow(clippy::float_cmp)] // exactly equal: one value broadcast
+    fn gamma2<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let g = &self.inner;
+        if g.gamma2_min() == g.gamma2_max() {
+            Ok(g.gamma2_min().into_pyobject(py)?.into_any())
+        } else {
+            Ok(convert::to_array1(py, g.gamma2()).into_any())
+        }
     }
     /// beta, eq. (15).
     #[getter]
@@ -179,7 +195,7 @@ impl Gains {
             g.alpha2(),
             Alpha3Text(g),
             list_text(g.gamma1().as_slice()),
-            g.gamma2(),
+            Gamma2Text(g),
             g.beta()
         )
     }
@@ -196,6 +212,21 @@ impl core::fmt::Debug for Alpha3Text<'_> {
             write!(f, "{:?}", g.alpha3_min())
         } else {
             f.write_str(&list_text(g.alpha3().as_slice()))
+        }
+    }
+}
+
+/// gamma2 for `repr`, as [`Alpha3Text`].
+struct Gamma2Text<'a>(&'a CoreGains<f64, Dyn>);
+
+impl core::fmt::Debug for Gamma2Text<'_> {
+    #[allow(clippy::float_cmp)] // exactly equal: one value broadcast
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let g = self.0;
+        if g.gamma2_min() == g.gamma2_max() {
+            write!(f, "{:?}", g.gamma2_min())
+        } else {
+            f.write_str(&list_text(g.gamma2().as_slice()))
         }
     }
 }

@@ -48,7 +48,7 @@ pub fn scenario_bounds(built: &Built, safety: f64) -> Option<Bounds<f64>> {
     })
 }
 
-/// The zeta of (24) at which `gains` are checked: (25) needs `1 / gamma2 < zeta^2 <
+/// The zeta of (24) at which `gains` are checked: (25) needs `1 / gamma2_i < zeta^2 <
 /// 4 (alpha3_i - 1/2) / gamma1_i^2` on every joint; this is the geometric mean of that
 /// interval's ends (as `satrise gains --check` picks it), or `None` when the interval is
 /// empty (then no zeta satisfies both alpha3's and gamma2's conditions).
@@ -57,7 +57,7 @@ where
     nalgebra::DefaultAllocator: nalgebra::allocator::Allocator<D>,
 {
     let upper = alpha3_upper(gains);
-    let lower = 1.0 / gains.gamma2();
+    let lower = 1.0 / gains.gamma2_min();
     (upper > lower && upper.is_finite()).then(|| (upper * lower).sqrt().sqrt())
 }
 
@@ -133,8 +133,9 @@ where
 {
     let shortfall = |lhs: f64, rhs: f64| ((rhs - lhs) / rhs.abs().max(1.0)).max(0.0);
     let Some(zeta) = zeta_for(gains) else {
-        // (25)'s interval is empty: 4 (alpha3_i - 1/2) gamma2 / gamma1_i^2 <= 1 on some joint.
-        let lhs = alpha3_upper(gains) * gains.gamma2();
+        // (25)'s interval is empty: 4 (alpha3_i - 1/2) gamma2_j / gamma1_i^2 <= 1 for some
+        // joints i, j (gamma2_min binds).
+        let lhs = alpha3_upper(gains) * gains.gamma2_min();
         let rhs = 1.0;
         return Admissibility {
             zeta: None,

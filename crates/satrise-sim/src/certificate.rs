@@ -331,13 +331,14 @@ pub fn certify(
     })
 }
 
-/// [`certify`] for each joint of `gains` (that joint's `gamma1` and `alpha3`).
+/// [`certify`] for each joint of `gains` (that joint's `gamma1`, `alpha3` and `gamma2`).
 pub fn certify_gains(gains: &Gains<f64, Dyn>) -> Vec<Result<Certificate, CertificateError>> {
     gains
         .gamma1()
         .iter()
         .zip(gains.alpha3().iter())
-        .map(|(&g1, &a3)| certify(gains.alpha1(), gains.alpha2(), a3, g1, gains.gamma2()))
+        .zip(gains.gamma2().iter())
+        .map(|((&g1, &a3), &g2)| certify(gains.alpha1(), gains.alpha2(), a3, g1, g2))
         .collect()
 }
 
@@ -425,7 +426,8 @@ pub fn design_max_decay(
                     .gamma1()
                     .iter()
                     .zip(g.alpha3().iter())
-                    .map(|(&g1, &a3)| certify(g.alpha1(), g.alpha2(), a3, g1, g.gamma2()))
+                    .zip(g.gamma2().iter())
+                    .map(|((&g1, &a3), &g2)| certify(g.alpha1(), g.alpha2(), a3, g1, g2))
                     .collect::<Result<Vec<_>, _>>()
                 else {
                     continue;

@@ -165,9 +165,10 @@ pub struct GainsArgs {
     /// one fixed number or chooses one per joint).
     #[arg(long, value_delimiter = ',')]
     pub alpha3: Vec<f64>,
-    /// gamma2.
-    #[arg(long)]
-    pub gamma2: Option<f64>,
+    /// gamma2: one number, or one per joint comma-separated (with --check; the designer takes
+    /// one fixed number or chooses one).
+    #[arg(long, value_delimiter = ',')]
+    pub gamma2: Vec<f64>,
     /// beta.
     #[arg(long)]
     pub beta: Option<f64>,
@@ -992,7 +993,8 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
                 .map(|(&a3, &g1)| 4.0 * (a3 - 0.5) / (g1 * g1))
                 .fold(f64::INFINITY, f64::min);
             if upper > 0.0 {
-                (upper / g.gamma2()).sqrt().sqrt()
+                // and zeta^2 > 1 / gamma2_i on every joint: the smallest gamma2 binds.
+                (upper / g.gamma2_min()).sqrt().sqrt()
             } else {
                 (2.0 / g.gamma1_max()).sqrt()
             }
@@ -1020,7 +1022,7 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
         alpha1: a.alpha1,
         alpha2: a.alpha2,
         alpha3: fixed_alpha3,
-        gamma2: a.gamma2,
+        gamma2: designer_gamma2(a)?,
         beta: a.beta,
         ripple: a.ripple_budget.map(|b| (b, period)),
         ..DesignSpec::new(bounds)
@@ -1038,7 +1040,7 @@ fn gains(a: &GainsArgs, out: &mut dyn Write) -> Result<(), String> {
         g.alpha2(),
         alpha3_toml(g),
         g.gamma1().as_slice(),
-        g.gamma2(),
+        gamma2_toml(g),
         g.beta()
     );
     let _ = write!(out, "{}", conditions_table(&d.report, d.zeta));
@@ -1058,15 +1060,21 @@ fn check_gains_arg(a: &GainsArgs, gamma1: DVector<f64>) -> Result<Gains<f64, Dyn
         [x] => DVector::from_element(gamma1.len(), *x),
         xs => DVector::from_column_slice(xs),
     };
+    let gamma2 = match a.gamma2.as_slice() {
+        [] => return Err("--check needs --gamma2".into()),
+        [x] => DVector::from_element(gamma1.len(), *x),
+        xs => DVector::from_column_slice(xs),
+    };
     Gains::<f64, Dyn>::new(
         alpha1,
         alpha2,
         alpha3.iter().copied().fold(f64::INFINITY, f64::min),
         gamma1,
-        need(a.gamma2, "gamma2")?,
+        gamma2.iter().copied().fold(f64::INFINITY, f64::min),
         need(a.beta, "beta")?,
     )
     .and_then(|g| g.with_alpha3(alpha3))
+    .and_then(|g| g.with_gamma2(gamma2))
     .map_err(|e| e.to_string())
 }
 
@@ -1080,6 +1088,29 @@ fn designer_alpha3(a: &GainsArgs) -> Result<Option<f64>, String> {
                  a list is for --check"
                 .into(),
         ),
+    }
+}
+
+/// The designer's fixed gamma2: none, or one number (a list is for `--check`).
+fn designer_gamma2(a: &GainsArgs) -> Result<Option<f64>, String> {
+    match a.gamma2.as_slice() {
+        [] => Ok(None),
+        [x] => Ok(Some(*x)),
+        _ => Err(
+            "--gamma2: the designer takes one fixed gamma2 (or none, to choose one); a list is \
+             for --check"
+                .into(),
+        ),
+    }
+}
+
+/// gamma2 as a scenario file writes it: one number when every joint has the same, else a list.
+#[allow(clippy::float_cmp)] // exactly equal: one value broadcast
+fn gamma2_toml(g: &Gains<f64, Dyn>) -> String {
+    if g.gamma2_min() == g.gamma2_max() {
+        format!("{}", g.gamma2_min())
+    } else {
+        format!("{:?}", g.gamma2().as_slice())
     }
 }
 

@@ -126,10 +126,11 @@ where
                     g.alpha2(),
                     g.alpha3_min(),
                     resized(g.gamma1(), d),
-                    g.gamma2(),
+                    g.gamma2_min(),
                     g.beta(),
                 )?
-                .with_alpha3(resized(g.alpha3(), d))?;
+                .with_alpha3(resized(g.alpha3(), d))?
+                .with_gamma2(resized(g.gamma2(), d))?;
                 AnyController::SatRise(SatRise::new(gains, c.law()))
             }
             Self::Rise(c) => AnyController::Rise(Rise::new(

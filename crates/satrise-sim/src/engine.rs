@@ -282,9 +282,15 @@ where
         g.alpha2(),
         g.alpha3_min(),
         DVector::from_iterator(g.gamma1().len(), g.gamma1().iter().copied()),
-        g.gamma2(),
+        g.gamma2_min(),
         g.beta(),
     )
+    .and_then(|d| {
+        d.with_gamma2(DVector::from_iterator(
+            g.gamma2().len(),
+            g.gamma2().iter().copied(),
+        ))
+    })
     .and_then(|d| {
         d.with_alpha3(DVector::from_iterator(
             g.alpha3().len(),

@@ -116,15 +116,7 @@ pub fn origin_rate_of(gains: &Gains<f64, Dyn>, inertia: f64) -> f64 {
         .gamma1()
         .iter()
         .zip(gains.alpha3().iter())
-        .map(|(&g1, &a3)| {
-            origin_rate(
-                gains.alpha1(),
-                gains.alpha2(),
-                a3,
-                g1,
-                gains.gamma2(),
-                inertia,
-            )
-        })
+        .zip(gains.gamma2().iter())
+        .map(|((&g1, &a3), &g2)| origin_rate(gains.alpha1(), gains.alpha2(), a3, g1, g2, inertia))
         .fold(f64::NAN, f64::max)
 }

@@ -357,7 +357,8 @@ fn zeta_for(gains: &Gains<f64, Dyn>) -> f64 {
         .map(|(&a3, &g1)| 4.0 * (a3 - 0.5) / (g1 * g1))
         .fold(f64::INFINITY, f64::min);
     if upper > 0.0 && upper.is_finite() {
-        let lower = 1.0 / gains.gamma2();
+        // (25) per joint: zeta^2 > 1 / gamma2_i, so the smallest gamma2 binds.
+        let lower = 1.0 / gains.gamma2_min();
         (upper * lower).sqrt().sqrt()
     } else {
         (2.0 / g).sqrt()
@@ -445,15 +446,20 @@ impl<W> LyapunovMonitor<W> {
         let g = &self.gains;
         let levels = xs
             .iter()
-            .zip(g.gamma1().iter().zip(g.alpha3().iter()))
-            .map(|(x, (&g1, &a3))| {
+            .zip(
+                g.gamma1()
+                    .iter()
+                    .zip(g.alpha3().iter())
+                    .zip(g.gamma2().iter()),
+            )
+            .map(|(x, ((&g1, &a3), &g2))| {
                 x.map(|x| {
                     let joint = JointGains {
                         alpha1: g.alpha1(),
                         alpha2: g.alpha2(),
                         alpha3: a3,
                         gamma1: g1,
-                        gamma2: g.gamma2(),
+                        gamma2: g2,
                     };
                     let structured =
                         x.m14 == 0.0 && x.m34 == 0.0 && x.m24 >= 0.0 && x == x.transpose();
@@ -545,7 +551,7 @@ impl<W> LyapunovMonitor<W> {
             .plant
             .mass_matrix(self.nd.workspace_mut(), q, &mut self.m);
         let g = &self.gains;
-        let (a1, a2, g2, beta) = (g.alpha1(), g.alpha2(), g.gamma2(), g.beta());
+        let (a1, a2, beta) = (g.alpha1(), g.alpha2(), g.beta());
         let r = truth.reference.unwrap_or_else(|| self.nd.reference());
         let mut sum_lc = 0.0;
         let mut s_sq = 0.0;
@@ -567,6 +573,7 @@ impl<W> LyapunovMonitor<W> {
             state.s.as_slice(),
         );
         let (gamma1, alpha3) = (g.gamma1().as_slice(), g.alpha3().as_slice());
+        let gamma2 = g.gamma2().as_slice();
         let (nds, nd_dots) = (self.nd.nd.as_slice(), self.nd.nd_dot.as_slice());
         let (out_e1, out_e1d) = (self.e1.as_mut_slice(), self.e1d.as_mut_slice());
         let (out_e2, out_r) = (self.e2.as_mut_slice(), self.r.as_mut_slice());
@@ -579,6 +586,8 @@ impl<W> LyapunovMonitor<W> {
             let gi = at(gamma1);
             // alpha3 per joint (A3 = diag(alpha3_i) in (8)).
             let a3 = at(alpha3);
+            // gamma2 per joint (G2 = diag(gamma2_i) in (9)).
+            let g2 = at(gamma2);
             let t1 = tanh(e1);
             let e2 = e1d + a1 * t1 + s;
             let sdot = -gi * e2 + t1 - g2 * s;
@@ -780,13 +789,14 @@ fn cached_certificates(gains: &Gains<f64, Dyn>) -> Vec<Option<(Matrix4<f64>, f64
         .gamma1()
         .iter()
         .zip(gains.alpha3().iter())
-        .map(|(&g1, &a3)| {
+        .zip(gains.gamma2().iter())
+        .map(|((&g1, &a3), &g2)| {
             let joint = JointGains {
                 alpha1: gains.alpha1(),
                 alpha2: gains.alpha2(),
                 alpha3: a3,
                 gamma1: g1,
-                gamma2: gains.gamma2(),
+                gamma2: g2,
             };
             let key = [
                 joint.alpha1,

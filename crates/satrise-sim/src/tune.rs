@@ -236,7 +236,7 @@ fn gate(value: &Value, base: &Path) -> Result<Option<Gate>, ScenarioError> {
                 ("controller.alpha1", g.alpha1()),
                 ("controller.alpha2", g.alpha2()),
                 ("controller.alpha3", g.alpha3_max()),
-                ("controller.gamma2", g.gamma2()),
+                ("controller.gamma2", g.gamma2_max()),
                 ("controller.beta", g.beta()),
             ]
         })

@@ -77,11 +77,9 @@ fn the_authors_keys_are_refused_by_the_other_laws() {
         .filter(|l| !(l.starts_with("ks =") || l.contains("_limit =")))
         .collect::<Vec<_>>()
         .join("\n");
-    let err = built(&text).unwrap_err().to_string();
-    assert!(
-        err.contains("controller.gamma2: must be one number"),
-        "{err}"
-    );
+    // gamma2 per joint is the derived law's too (docs/reproduction.md, "A per-joint gamma2").
+    assert!(text.contains("gamma2 = [20.0, 15.0]"));
+    assert!(built(&text).is_ok());
     let text = text.replace("gamma2 = [20.0, 15.0]", "gamma2 = 20.0");
     assert!(built(&text).is_ok());
 }

@@ -87,7 +87,7 @@ fn nd_bounds_match_the_monitor_and_designed_gains_satisfy_the_conditions() {
     s.controller.alpha2 = Some(g.alpha2());
     s.controller.alpha3 = Some(PerJoint::Each(g.alpha3().iter().copied().collect()));
     s.controller.gamma1 = Some(PerJoint::Each(g.gamma1().iter().copied().collect()));
-    s.controller.gamma2 = Some(satrise_sim::scenario::PerJoint::One(g.gamma2()));
+    s.controller.gamma2 = Some(satrise_sim::scenario::PerJoint::One(g.gamma2_max()));
     s.controller.beta = Some(g.beta());
     let r = s.build(Path::new(".")).unwrap().run(&mut |_| {}).unwrap();
     assert_eq!(r.metrics.bound_violations, 0);

@@ -56,7 +56,7 @@ fn with_gains(text: &str, g: &Gains<f64, Dyn>) -> String {
                     g.alpha2(),
                     a3.join(", "),
                     g1.join(", "),
-                    g.gamma2(),
+                    g.gamma2_max(),
                     g.beta()
                 );
             }
@@ -190,7 +190,7 @@ fn on_a_1_kg_m2_joint_v_c_decreases_where_v_l_rises_and_a_perturbed_x_fails() {
         g.alpha2(),
         g.alpha3()[0],
         g.gamma1()[0],
-        g.gamma2(),
+        g.gamma2()[0],
     );
     let rate = decay_rate(&a, &bad);
     assert!(rate < 0.0, "the perturbed X certifies no decay: {rate}");

@@ -54,10 +54,10 @@ fn max_decay_designer_certifies_every_joint_of_every_shipped_scenario() {
         assert!(c.design.report.all_hold_and_hurwitz(), "{name}");
         for (i, (&a3, &gi)) in g.alpha3().iter().zip(g1.iter()).enumerate() {
             assert!(
-                hurwitz_check(i, g.alpha1(), g.alpha2(), a3, gi, g.gamma2()).holds(),
+                hurwitz_check(i, g.alpha1(), g.alpha2(), a3, gi, g.gamma2()[i]).holds(),
                 "{name} joint {i}"
             );
-            let cert = certify(g.alpha1(), g.alpha2(), a3, gi, g.gamma2())
+            let cert = certify(g.alpha1(), g.alpha2(), a3, gi, g.gamma2()[i])
                 .unwrap_or_else(|e| panic!("{name} joint {i}: {e}"));
             assert!(cert.sigma > 0.0);
         }
@@ -72,7 +72,7 @@ fn max_decay_designer_certifies_every_joint_of_every_shipped_scenario() {
                 .iter()
                 .map(|x| format!("{x:.4}"))
                 .collect::<Vec<_>>(),
-            g.gamma2(),
+            g.gamma2_max(),
             c.sigma,
             c.certificates
                 .iter()

@@ -238,7 +238,7 @@ fn gains_failing_the_test_drive_the_loop_away_from_the_origin() {
         g.alpha1(),
         g.alpha2(),
         g.alpha3()[0],
-        g.gamma2(),
+        g.gamma2()[0],
         g.beta()
     ));
     let (_, late) = e1_early_min_late_max(&designed);

@@ -135,6 +135,10 @@ def _gain_overrides(gains: Gains, overrides: Mapping[str, Any]) -> dict[str, Any
     alpha3 = gains.alpha3
     if not isinstance(alpha3, float):
         out["controller.alpha3"] = [float(x) for x in alpha3]
+    # gamma2 likewise.
+    gamma2 = gains.gamma2
+    if not isinstance(gamma2, float):
+        out["controller.gamma2"] = [float(x) for x in gamma2]
     return out
 
 

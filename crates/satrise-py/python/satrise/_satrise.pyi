@@ -72,7 +72,7 @@ class Gains:
         alpha2: float,
         alpha3: Union[float, _ArrayLike],
         gamma1: Union[float, _ArrayLike],
-        gamma2: float,
+        gamma2: Union[float, _ArrayLike],
         beta: float,
         *,
         dof: Optional[int] = None,
@@ -86,7 +86,7 @@ class Gains:
     @property
     def gamma1(self) -> _Array: ...
     @property
-    def gamma2(self) -> float: ...
+    def gamma2(self) -> Union[float, _Array]: ...
     @property
     def beta(self) -> float: ...
     @property

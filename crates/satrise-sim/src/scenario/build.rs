@@ -145,27 +145,21 @@ impl ControllerSpec {
                         ));
                     }
                 }
-                let gamma2 = match &self.gamma2 {
-                    None => None,
-                    Some(PerJoint::One(x)) => Some(*x),
-                    Some(PerJoint::Each(_)) => {
-                        return Err(invalid(
-                            "controller.gamma2",
-                            "must be one number for this law (the proof's (25) has one gamma2); one per joint only with law = \"authors_2014\"",
-                        ));
-                    }
-                };
                 let gamma1 = need_vec(&self.gamma1, "gamma1")?;
                 let alpha3 = need_vec(&self.alpha3, "alpha3")?;
+                // gamma2 one number or one per joint, `G2 = diag(gamma2_i)` (docs/reproduction.md,
+                // "A per-joint gamma2").
+                let gamma2 = need_vec(&self.gamma2, "gamma2")?;
                 let gains = Gains::<f64, Dyn>::new(
                     need(self.alpha1, "alpha1")?,
                     need(self.alpha2, "alpha2")?,
                     alpha3.iter().copied().fold(f64::INFINITY, f64::min),
                     gamma1,
-                    need(gamma2, "gamma2")?,
+                    gamma2.iter().copied().fold(f64::INFINITY, f64::min),
                     need(self.beta, "beta")?,
                 )
                 .and_then(|g| g.with_alpha3(alpha3))
+                .and_then(|g| g.with_gamma2(gamma2))
                 .map_err(gains_err)?;
                 let law = match self.law.unwrap_or_default() {
                     LawSpec::Derived => Law::Derived,
