@@ -230,7 +230,14 @@ pub fn robustness<'py>(
                     g_dict.set_item("alpha2", g.alpha2())?;
                     g_dict.set_item("alpha3", g.alpha3().as_slice().to_vec())?;
                     g_dict.set_item("gamma1", g.gamma1().as_slice().to_vec())?;
-                    g_dict.set_item("gamma2", g.gamma2())?;
+                    // One number when every joint shares it (the designer's choice), as
+                    // `Gains.gamma2` reads.
+                    #[allow(clippy::float_cmp)] // exactly equal: one value broadcast
+                    if g.gamma2_min() == g.gamma2_max() {
+                        g_dict.set_item("gamma2", g.gamma2_min())?;
+                    } else {
+                        g_dict.set_item("gamma2", g.gamma2().as_slice().to_vec())?;
+                    }
                     g_dict.set_item("beta", g.beta())?;
                     Some(g_dict)
                 }

@@ -445,9 +445,10 @@ pub fn design_max_decay(
                         .gamma1()
                         .iter()
                         .zip(g.alpha3().iter())
-                        .map(|(&g1, &a3)| {
-                            let a = linearisation(g.alpha1(), g.alpha2(), a3, g1, g.gamma2());
-                            -hurwitz_abscissa(&a, g.alpha1(), g.alpha2(), a3, g1, g.gamma2())
+                        .zip(g.gamma2().iter())
+                        .map(|((&g1, &a3), &g2)| {
+                            let a = linearisation(g.alpha1(), g.alpha2(), a3, g1, g2);
+                            -hurwitz_abscissa(&a, g.alpha1(), g.alpha2(), a3, g1, g2)
                         })
                         .fold(f64::INFINITY, f64::min);
                     // NaN (not Hurwitz) is skipped too.

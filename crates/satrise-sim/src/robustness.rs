@@ -922,8 +922,8 @@ fn designable(scenario: &Scenario) -> bool {
     c.kind == ControllerKind::Satrise && c.law != Some(LawSpec::Authors2014)
 }
 
-/// `scenario` with the controller's gains set to `g` (alpha3 one number when every joint has
-/// the same).
+/// `scenario` with the controller's gains set to `g` (alpha3 and gamma2 one number when every
+/// joint has the same).
 #[allow(clippy::float_cmp)] // exactly equal: one value broadcast
 fn with_gains(scenario: &Scenario, g: &Gains<f64, Dyn>) -> Scenario {
     let mut s = scenario.clone();
@@ -936,7 +936,11 @@ fn with_gains(scenario: &Scenario, g: &Gains<f64, Dyn>) -> Scenario {
         PerJoint::Each(g.alpha3().as_slice().to_vec())
     });
     c.gamma1 = Some(PerJoint::Each(g.gamma1().as_slice().to_vec()));
-    c.gamma2 = Some(PerJoint::One(g.gamma2()));
+    c.gamma2 = Some(if g.gamma2_min() == g.gamma2_max() {
+        PerJoint::One(g.gamma2_min())
+    } else {
+        PerJoint::Each(g.gamma2().as_slice().to_vec())
+    });
     c.beta = Some(g.beta());
     s
 }

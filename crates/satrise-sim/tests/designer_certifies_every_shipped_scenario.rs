@@ -62,9 +62,15 @@ fn default_designer_passes_hurwitz_on_every_joint_of_every_shipped_scenario() {
         let d = design_gains(g1.clone(), &spec()).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(d.report.all_hold_and_hurwitz(), "{name}");
         let g = &d.gains;
-        for (i, (&a3, &gi)) in g.alpha3().iter().zip(g1.iter()).enumerate() {
+        for (i, ((&a3, &gi), &g2)) in g
+            .alpha3()
+            .iter()
+            .zip(g1.iter())
+            .zip(g.gamma2().iter())
+            .enumerate()
+        {
             assert!(
-                hurwitz_check(i, g.alpha1(), g.alpha2(), a3, gi, g.gamma2()).holds(),
+                hurwitz_check(i, g.alpha1(), g.alpha2(), a3, gi, g2).holds(),
                 "{name} joint {i}"
             );
         }
@@ -81,12 +87,18 @@ fn default_designer_certifies_every_joint_of_every_shipped_scenario() {
         let g = &c.design.gains;
         assert!(c.design.report.all_hold_and_hurwitz(), "{name}");
         assert_eq!(c.certificates.len(), g1.len(), "{name}");
-        for (i, (&a3, &gi)) in g.alpha3().iter().zip(g1.iter()).enumerate() {
+        for (i, ((&a3, &gi), &g2)) in g
+            .alpha3()
+            .iter()
+            .zip(g1.iter())
+            .zip(g.gamma2().iter())
+            .enumerate()
+        {
             assert!(
-                hurwitz_check(i, g.alpha1(), g.alpha2(), a3, gi, g.gamma2()).holds(),
+                hurwitz_check(i, g.alpha1(), g.alpha2(), a3, gi, g2).holds(),
                 "{name} joint {i}"
             );
-            let cert = certify(g.alpha1(), g.alpha2(), a3, gi, g.gamma2())
+            let cert = certify(g.alpha1(), g.alpha2(), a3, gi, g2)
                 .unwrap_or_else(|e| panic!("{name} joint {i}: {e}"));
             assert!(cert.sigma > 0.0, "{name} joint {i}");
         }
