@@ -226,8 +226,14 @@ fn certify_joints<'py>(
     use satrise_sim::sublevel::{JointGains, certified_level};
     let joints = PyList::empty(py);
     let mut all = true;
-    for (i, (&g1, &a3)) in g.gamma1().iter().zip(g.alpha3().iter()).enumerate() {
-        let h = hurwitz_check(i, g.alpha1(), g.alpha2(), a3, g1, g.gamma2());
+    for (i, ((&g1, &a3), &g2)) in g
+        .gamma1()
+        .iter()
+        .zip(g.alpha3().iter())
+        .zip(g.gamma2().iter())
+        .enumerate()
+    {
+        let h = hurwitz_check(i, g.alpha1(), g.alpha2(), a3, g1, g2);
         let m = (
             range.diag_min.get(i).copied().unwrap_or(f64::NAN),
             range.diag_max.get(i).copied().unwrap_or(f64::NAN),
@@ -236,17 +242,18 @@ fn certify_joints<'py>(
         d.set_item("joint", i)?;
         d.set_item("gamma1", g1)?;
         d.set_item("alpha3", a3)?;
+        d.set_item("gamma2", g2)?;
         d.set_item("hurwitz", h.holds())?;
         d.set_item("hurwitz_margin", h.relative_margin())?;
         d.set_item("inertia", m)?;
-        match certify_joint(g.alpha1(), g.alpha2(), a3, g1, g.gamma2()) {
+        match certify_joint(g.alpha1(), g.alpha2(), a3, g1, g2) {
             Ok(c) => {
                 let joint = JointGains {
                     alpha1: g.alpha1(),
                     alpha2: g.alpha2(),
                     alpha3: a3,
                     gamma1: g1,
-                    gamma2: g.gamma2(),
+                    gamma2: g2,
                 };
                 let cd = PyDict::new(py);
                 let x = nalgebra::DMatrix::from_iterator(4, 4, c.x.iter().copied());
