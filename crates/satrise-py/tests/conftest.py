@@ -2,10 +2,19 @@
 
 from __future__ import annotations
 
+import signal
 from pathlib import Path
 from typing import Any
 
 import pytest
+
+# A shell that starts the test command in the background (`cmd &` without job control) hands
+# it SIGINT ignored; Python then installs no KeyboardInterrupt handler, `_thread.interrupt_main`
+# does nothing and every child interpreter inherits the ignored signal, so the Ctrl-C tests
+# would test the shell, not satrise. Restore Python's own handler for this process (its
+# children then start with the default disposition, as from a terminal).
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 THREE_LINK_URDF = """<robot name="three_link">
   <link name="base"/>
